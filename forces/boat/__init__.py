@@ -1,0 +1,31 @@
+"""Boat data model: frozen dataclasses, TOML loader with validation, derived hull parameters."""
+
+from forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
+from forces.boat.load import boat_from_dict, boat_to_dict, load_boat
+from forces.boat.model import (
+    Boat,
+    Centreboard,
+    Crew,
+    Dynamics,
+    FlyingHeadsail,
+    Headsail,
+    Hull,
+    Keel,
+    MassProperties,
+    Mainsail,
+    Mizzen,
+    Propeller,
+    Rig,
+    RigConfig,
+    Rudder,
+    Spinnaker,
+    Stability,
+    TrimTab,
+)
+
+__all__ = [
+    "Boat", "Centreboard", "Crew", "Dynamics", "FlyingHeadsail", "Headsail", "Hull",
+    "HullParameters", "Keel", "MassProperties", "Mainsail", "Mizzen", "Propeller", "Rig",
+    "RigConfig", "Rudder", "Spinnaker", "Stability", "TrimTab", "boat_from_dict", "boat_to_dict",
+    "crew_weight_kg", "hull_parameters", "load_boat",
+]

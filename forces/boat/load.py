@@ -1,0 +1,265 @@
+"""Load and validate boat files (TOML) into the frozen :class:`~forces.boat.model.Boat`.
+
+The loader walks the dataclass fields of the model, so every field's unit and allowed range
+(declared with :func:`forces.boat.spec.param`) is checked in one place. Every problem found
+is reported, one line each, naming the file, the field (as a dotted TOML path), the value
+and what is allowed; unknown keys are errors (with the closest allowed key suggested), so a
+misspelled key is never silently ignored.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+from forces.boat import model
+from forces.errors import UserError
+
+_HINTS: dict[type, dict[str, Any]] = {}
+
+
+def _hints(cls: type) -> dict[str, Any]:
+    if cls not in _HINTS:
+        _HINTS[cls] = typing.get_type_hints(cls, vars(model))
+    return _HINTS[cls]
+
+
+def _strip_optional(tp: Any) -> tuple[Any, bool]:
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if len(args) == 1:
+            return args[0], True
+    return tp, False
+
+
+def _type_name(tp: Any) -> str:
+    if dataclasses.is_dataclass(tp):
+        return "a table"
+    if tp is bool:
+        return "true or false"
+    if tp is int:
+        return "an integer"
+    if tp is float:
+        return "a number"
+    if tp is str:
+        return "a string"
+    return "a list"
+
+
+class _Ctx:
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.problems: list[str] = []
+
+    def error(self, path: str, value: Any, allowed: str) -> None:
+        shown = repr(value) if not isinstance(value, dict) else "{...}"
+        if len(shown) > 60:
+            shown = shown[:57] + "..."
+        self.problems.append(f"{self.file}: {path} = {shown}: {allowed}")
+
+
+def _convert(ctx: _Ctx, path: str, value: Any, tp: Any, meta: dict[str, Any]) -> Any:
+    tp, optional = _strip_optional(tp)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, dict):
+            ctx.error(path, value, "must be a table")
+            return None
+        return _build(ctx, path, tp, value)
+    origin = typing.get_origin(tp)
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, list):
+            ctx.error(path, value, "must be a list")
+            return None
+        if len(args) == 2 and args[1] is Ellipsis:
+            items = [_convert(ctx, f"{path}[{i}]", v, args[0], meta) for i, v in enumerate(value)]
+        else:
+            if len(value) != len(args):
+                ctx.error(path, value, f"must be a list of {len(args)} values")
+                return None
+            items = [_convert(ctx, f"{path}[{i}]", v, a, meta)
+                     for i, (v, a) in enumerate(zip(value, args, strict=True))]
+        if any(item is None for item in items):
+            return None
+        return tuple(items)
+    if tp is bool:
+        if not isinstance(value, bool):
+            ctx.error(path, value, "must be true or false")
+            return None
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            ctx.error(path, value, "must be an integer")
+            return None
+        return _check_range(ctx, path, value, meta)
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            ctx.error(path, value, "must be a number")
+            return None
+        value = float(value)
+        if not math.isfinite(value):
+            ctx.error(path, value, "must be a finite number")
+            return None
+        return _check_range(ctx, path, value, meta)
+    if tp is str:
+        if not isinstance(value, str):
+            ctx.error(path, value, "must be a string")
+            return None
+        choices = meta.get("choices")
+        if choices and value not in choices:
+            ctx.error(path, value, "allowed: " + ", ".join(repr(c) for c in choices))
+            return None
+        return value
+    raise TypeError(f"unsupported field type {tp!r} at {path}")  # a model defect
+
+
+def _check_range(ctx: _Ctx, path: str, value: float, meta: dict[str, Any]) -> float | None:
+    lo, hi = meta.get("min"), meta.get("max")
+    unit = meta.get("unit") or ""
+    unit_txt = f" {unit}" if unit and unit not in ("deg, m",) else ""
+    if lo is not None:
+        bad = value <= lo if meta.get("min_exclusive") else value < lo
+        if bad:
+            rel = "greater than" if meta.get("min_exclusive") else "at least"
+            rng = f"must be {rel} {lo:g}{unit_txt}"
+            if hi is not None:
+                rng += f" and at most {hi:g}{unit_txt}"
+            ctx.error(path, value, rng)
+            return None
+    if hi is not None and value > hi:
+        rng = f"must be at most {hi:g}{unit_txt}"
+        if lo is not None:
+            rng = f"must be between {lo:g} and {hi:g}{unit_txt}"
+        ctx.error(path, value, rng)
+        return None
+    return value
+
+
+def _build(ctx: _Ctx, prefix: str, cls: type, data: dict[str, Any]) -> Any:
+    hints = _hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.name != "source_file"}
+    kwargs: dict[str, Any] = {}
+    for key, value in data.items():
+        path = f"{prefix}.{key}" if prefix else key
+        if key not in fields:
+            close = difflib.get_close_matches(key, list(fields), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            where = f"[{prefix}]" if prefix else "the top level"
+            ctx.error(path, value, f"unknown key{hint}; allowed in {where}: "
+                      + ", ".join(sorted(fields)))
+            continue
+        converted = _convert(ctx, path, value, hints[key], dict(fields[key].metadata))
+        if converted is not None:
+            kwargs[key] = converted
+    missing = [
+        name for name, f in fields.items()
+        if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        and name not in kwargs and name not in data
+    ]
+    for name in missing:
+        path = f"{prefix}.{name}" if prefix else name
+        meta = fields[name].metadata
+        unit = f" in {meta['unit']}" if meta.get("unit") else ""
+        ctx.problems.append(
+            f"{ctx.file}: {path} is missing: required ({meta.get('doc', name)}{unit})")
+    if missing or any(k not in kwargs for k in data if k in fields):
+        return None
+    return cls(**kwargs)
+
+
+def boat_from_dict(data: dict[str, Any], source: str = "<boat>") -> model.Boat:
+    """Validate a parsed boat file and build the :class:`Boat` (raises :class:`UserError`)."""
+    ctx = _Ctx(source)
+    boat = _build(ctx, "", model.Boat, data)
+    if boat is not None:
+        from forces.boat.validate import cross_checks
+
+        ctx.problems.extend(cross_checks(boat, source))
+    if ctx.problems:
+        raise UserError(*ctx.problems)
+    assert boat is not None
+    return dataclasses.replace(boat, source_file=source)
+
+
+def load_boat(path: str | Path) -> model.Boat:
+    """Read a boat TOML file. Errors: :class:`UserError`, one line per problem."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise UserError(f"{p}: no such boat file") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise UserError(f"{p}: cannot read the boat file ({exc.__class__.__name__})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise UserError(f"{p}: not valid TOML: {exc}") from None
+    return boat_from_dict(data, str(p))
+
+
+def boat_to_dict(boat: model.Boat) -> dict[str, Any]:
+    """The inverse of :func:`boat_from_dict`: a plain dict (None fields left out)."""
+
+    def conv(obj: Any) -> Any:
+        if dataclasses.is_dataclass(obj):
+            out = {}
+            for f in dataclasses.fields(obj):
+                if f.name == "source_file":
+                    continue
+                v = getattr(obj, f.name)
+                if v is None:
+                    continue
+                out[f.name] = conv(v)
+            return out
+        if isinstance(obj, tuple):
+            return [conv(v) for v in obj]
+        return obj
+
+    return conv(boat)
+
+
+def dumps_toml(data: dict[str, Any]) -> str:
+    """Write a plain dict (from :func:`boat_to_dict`) as TOML (tables and arrays of tables)."""
+
+    def scalar(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, int | float):
+            return repr(v)
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, list):
+            return "[" + ", ".join(scalar(x) for x in v) + "]"
+        raise TypeError(v)
+
+    lines: list[str] = []
+
+    def table(prefix: str, d: dict[str, Any], header: str | None) -> None:
+        simple = {k: v for k, v in d.items() if not _is_table(v)}
+        if header is not None:
+            lines.append("")
+            lines.append(header)
+        for k, v in simple.items():
+            lines.append(f"{k} = {scalar(v)}")
+        for k, v in d.items():
+            name = f"{prefix}.{k}" if prefix else k
+            if isinstance(v, dict):
+                table(name, v, f"[{name}]")
+            elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+                for item in v:
+                    table(name, item, f"[[{name}]]")
+
+    table("", data, None)
+    return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def _is_table(v: Any) -> bool:
+    return isinstance(v, dict) or (isinstance(v, list) and bool(v)
+                                   and all(isinstance(x, dict) for x in v))

@@ -1,0 +1,231 @@
+"""Wind: the ORC log profile and wind triangle, apparent wind at points of a moving boat,
+and time-varying, seeded wind fields for scenarios.
+
+Conventions (``docs/conventions.md``): TWD is where the wind comes FROM, clockwise from north;
+TWA/AWA > 0 is wind from starboard. Everything is SI and radians and broadcasts over leading
+batch dimensions.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+Z0_M = 0.005
+"""Roughness length of the ORC log profile since 2022 (ORC eq. 7.1, footnote 1), m."""
+
+ZREF_M = 10.0
+"""Reference height of the true wind speed (ORC eq. 7.1), m."""
+
+Z_MIN_M = 0.05
+"""Heights below this are taken at this height (the log profile diverges at z0)."""
+
+
+def wind_at_height(tws_ref_ms: ArrayLike, z_m: ArrayLike, z0_m: float = Z0_M,
+                   zref_m: float = ZREF_M) -> NDArray[np.float64]:
+    """True wind speed at height ``z_m`` above the water from the speed at ``zref_m``.
+
+    ORC eq. 7.1: V_Tz = V_Tzref * log(z / z0) / log(zref / z0). Heights below
+    ``Z_MIN_M`` are clipped to it.
+    """
+    z = np.maximum(np.asarray(z_m, dtype=float), Z_MIN_M)
+    return np.asarray(tws_ref_ms, dtype=float) * (np.log(z / z0_m) / math.log(zref_m / z0_m))
+
+
+def apparent_wind_orc(tws_ms: ArrayLike, twa_rad: ArrayLike, boat_speed_ms: ArrayLike,
+                      heel_rad: ArrayLike = 0.0, z_m: ArrayLike | None = None
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Apparent wind speed and angle in the heeled mast plane (ORC eqs. 7.2-7.3).
+
+    The true wind (at 10 m, scaled to ``z_m`` by eq. 7.1 when given) is split into the
+    component along the boat's velocity and the one across it; only the cross component is
+    multiplied by cos(heel). ``awa`` keeps the sign of ``twa`` (positive: starboard).
+
+    Returns ``(aws_ms, awa_rad)``.
+    """
+    vt = np.asarray(tws_ms, dtype=float)
+    if z_m is not None:
+        vt = wind_at_height(vt, z_m)
+    twa = np.asarray(twa_rad, dtype=float)
+    x = vt * np.cos(twa) + np.asarray(boat_speed_ms, dtype=float)
+    y = vt * np.sin(twa) * np.cos(np.asarray(heel_rad, dtype=float))
+    return np.hypot(x, y), np.arctan2(y, x)
+
+
+def true_wind_from_apparent(aws_ms: ArrayLike, awa_rad: ArrayLike, boat_speed_ms: ArrayLike,
+                            heel_rad: ArrayLike = 0.0
+                            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Invert eqs. 7.2-7.3 (at one height): ``(tws_ms, twa_rad)`` from apparent wind and speed.
+
+    The cross component is divided by cos(heel), which undoes the ORC heel projection; with
+    heel = 0 this is the plain wind triangle used for instrument data.
+    """
+    aws = np.asarray(aws_ms, dtype=float)
+    awa = np.asarray(awa_rad, dtype=float)
+    x = aws * np.cos(awa) - np.asarray(boat_speed_ms, dtype=float)
+    y = aws * np.sin(awa) / np.cos(np.asarray(heel_rad, dtype=float))
+    return np.hypot(x, y), np.arctan2(y, x)
+
+
+def wrap_angle(a: ArrayLike) -> NDArray[np.float64]:
+    """Wrap angles into (-pi, pi]."""
+    a = np.asarray(a, dtype=float)
+    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+
+
+def wind_velocity_ned(speed_ms: ArrayLike, twd_rad: ArrayLike) -> NDArray[np.float64]:
+    """Velocity of the air (m/s, NED, shape (..., 3)) for a wind coming FROM ``twd_rad``."""
+    s = np.asarray(speed_ms, dtype=float)
+    d = np.asarray(twd_rad, dtype=float)
+    s, d = np.broadcast_arrays(s, d)
+    return np.stack([-s * np.cos(d), -s * np.sin(d), np.zeros_like(s)], axis=-1)
+
+
+def rotation_body_to_ned(euler: ArrayLike) -> NDArray[np.float64]:
+    """Fossen's zyx rotation matrix R(Theta) (shape (..., 3, 3)); v_ned = R @ v_body.
+
+    ``euler[..., 0:3] = (phi, theta, psi)``: roll, pitch, yaw.
+    """
+    e = np.asarray(euler, dtype=float)
+    cphi, sphi = np.cos(e[..., 0]), np.sin(e[..., 0])
+    cth, sth = np.cos(e[..., 1]), np.sin(e[..., 1])
+    cpsi, spsi = np.cos(e[..., 2]), np.sin(e[..., 2])
+    r = np.empty(e.shape[:-1] + (3, 3))
+    r[..., 0, 0] = cpsi * cth
+    r[..., 0, 1] = -spsi * cphi + cpsi * sth * sphi
+    r[..., 0, 2] = spsi * sphi + cpsi * cphi * sth
+    r[..., 1, 0] = spsi * cth
+    r[..., 1, 1] = cpsi * cphi + sphi * sth * spsi
+    r[..., 1, 2] = -cpsi * sphi + sth * spsi * cphi
+    r[..., 2, 0] = -sth
+    r[..., 2, 1] = cth * sphi
+    r[..., 2, 2] = cth * cphi
+    return r
+
+
+def apparent_wind_body(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLike,
+                       nu: ArrayLike, r_body_m: ArrayLike, origin_z_m: ArrayLike = 0.0
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Air velocity relative to a point of the boat, in body axes, and that point's height.
+
+    ``tws_ref_ms``: true wind speed at 10 m; ``twd_rad``: direction it comes from;
+    ``euler`` (..., 3): (phi, theta, psi); ``nu`` (..., 6): body velocities over ground
+    (u, v, w, p, q, r) (the air does not see the current); ``r_body_m`` (..., 3): the point
+    in body axes relative to the body origin; ``origin_z_m``: height of the body origin
+    above the water.
+
+    The point's height is ``h = origin_z_m - (R r)_down``; the wind there follows the log
+    profile (eq. 7.1). The returned vector is ``R^T v_air(h) - (v + omega x r)``: the wind the
+    point feels (for a boat moving forward in calm air it points aft, -x). Its apparent wind
+    angle in the body frame is ``atan2(-y, -x)`` of this vector (positive: from starboard).
+    Leading dimensions of all inputs broadcast (give points shape (B, K, 3) and the boat
+    state shape (B, 1, ...) for K points per boat).
+    """
+    e = np.asarray(euler, dtype=float)
+    n = np.asarray(nu, dtype=float)
+    r = np.asarray(r_body_m, dtype=float)
+    rot = rotation_body_to_ned(e)
+    offset_ned = np.einsum("...ij,...j->...i", rot, r)
+    height = np.asarray(origin_z_m, dtype=float) - offset_ned[..., 2]
+    v_air_ned = wind_velocity_ned(wind_at_height(tws_ref_ms, height), twd_rad)
+    v_air_body = np.einsum("...ji,...j->...i", rot, v_air_ned)
+    omega = n[..., 3:6]
+    v_point = n[..., 0:3] + np.cross(omega, r)
+    return v_air_body - v_point, height
+
+
+def awa_aws_from_relative(v_rel_body: ArrayLike) -> tuple[NDArray[np.float64],
+                                                           NDArray[np.float64]]:
+    """(aws_ms, awa_rad) in the body x-y plane of a relative air velocity from
+    :func:`apparent_wind_body` (AWA positive: from starboard)."""
+    v = np.asarray(v_rel_body, dtype=float)
+    return np.hypot(v[..., 0], v[..., 1]), np.arctan2(-v[..., 1], -v[..., 0])
+
+
+@dataclass(frozen=True)
+class WindShift:
+    """A persistent shift starting at ``t_s`` and completed over ``rise_s`` (smoothstep)."""
+
+    t_s: float
+    dtwd_rad: float = 0.0
+    dtws_ms: float = 0.0
+    rise_s: float = 10.0
+
+
+@dataclass(frozen=True)
+class WindField:
+    """A time-varying true wind at 10 m height, uniform in space, reproducible from ``seed``.
+
+    speed(t) = tws_ms + ramp + shifts + gust(t);  direction(t) = twd_rad + ramp + oscillation
+    + shifts + direction gust(t). Components:
+
+    * linear ramp of speed (``ramp_ms_per_s``) and direction (``ramp_rad_per_s``) between
+      ``ramp_start_s`` and ``ramp_end_s``;
+    * oscillating shift ``osc_amplitude_rad * sin(2 pi t / osc_period_s + osc_phase_rad)``;
+    * persistent shifts (:class:`WindShift`);
+    * gusts: Ornstein-Uhlenbeck processes in speed (``gust_sigma_ms``, stationary standard
+      deviation) and direction (``gust_dir_sigma_rad``) with correlation time ``gust_tau_s``,
+      sampled exactly on a 0.1 s grid from ``numpy.random.default_rng(seed)`` and linearly
+      interpolated, so RK4 stages and reruns see the same wind.
+
+    ``at(t)`` is defined for 0 <= t <= horizon_s (held constant beyond).
+    """
+
+    tws_ms: float
+    twd_rad: float = 0.0
+    ramp_ms_per_s: float = 0.0
+    ramp_rad_per_s: float = 0.0
+    ramp_start_s: float = 0.0
+    ramp_end_s: float = math.inf
+    osc_amplitude_rad: float = 0.0
+    osc_period_s: float = 0.0
+    osc_phase_rad: float = 0.0
+    shifts: tuple[WindShift, ...] = ()
+    gust_sigma_ms: float = 0.0
+    gust_dir_sigma_rad: float = 0.0
+    gust_tau_s: float = 20.0
+    seed: int = 0
+    horizon_s: float = 3600.0
+    grid_dt_s: float = field(default=0.1, repr=False)
+
+    @cached_property
+    def _gusts(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        n = int(math.ceil(self.horizon_s / self.grid_dt_s)) + 2
+        if self.gust_sigma_ms == 0.0 and self.gust_dir_sigma_rad == 0.0:
+            z = np.zeros(n)
+            return z, z
+        rng = np.random.default_rng(self.seed)
+        a = math.exp(-self.grid_dt_s / self.gust_tau_s)
+        b = math.sqrt(1.0 - a * a)
+        w = rng.standard_normal((2, n))
+        out = np.empty((2, n))
+        out[:, 0] = w[:, 0]
+        for i in range(1, n):  # one-off precompute at construction, not on the hot path
+            out[:, i] = a * out[:, i - 1] + b * w[:, i]
+        return out[0] * self.gust_sigma_ms, out[1] * self.gust_dir_sigma_rad
+
+    def at(self, t_s: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(tws_ms, twd_rad) at time(s) ``t_s`` (true wind at 10 m)."""
+        t = np.asarray(t_s, dtype=float)
+        tr = np.clip(t, self.ramp_start_s, self.ramp_end_s) - self.ramp_start_s
+        speed = self.tws_ms + self.ramp_ms_per_s * tr
+        direction = self.twd_rad + self.ramp_rad_per_s * tr
+        if self.osc_amplitude_rad and self.osc_period_s > 0:
+            direction = direction + self.osc_amplitude_rad * np.sin(
+                2.0 * np.pi * t / self.osc_period_s + self.osc_phase_rad)
+        for s in self.shifts:
+            x = np.clip((t - s.t_s) / max(s.rise_s, 1e-9), 0.0, 1.0)
+            k = x * x * (3.0 - 2.0 * x)
+            speed = speed + k * s.dtws_ms
+            direction = direction + k * s.dtwd_rad
+        if self.gust_sigma_ms or self.gust_dir_sigma_rad:
+            gs, gd = self._gusts
+            grid_t = np.arange(gs.size) * self.grid_dt_s
+            tc = np.clip(t, 0.0, self.horizon_s)
+            speed = speed + np.interp(tc, grid_t, gs)
+            direction = direction + np.interp(tc, grid_t, gd)
+        return np.maximum(speed, 0.0), np.mod(direction, 2.0 * np.pi)

@@ -1,0 +1,1 @@
+"""Shipped example boats, hulls and scenarios (package data)."""

@@ -1,0 +1,3 @@
+from yachtsim.cli.main import main
+
+raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Command-line interface: one module per subcommand, imported only when that command runs."""

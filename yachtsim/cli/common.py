@@ -1,0 +1,85 @@
+"""Small helpers shared by the subcommands: JSON output, list options, safe output paths."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from forces.errors import UserError
+
+
+def float_list(text: str) -> list[float]:
+    """Parse ``"6,8,10"`` or ``"6 8 10"`` into floats (argparse ``type=``)."""
+    import argparse
+
+    try:
+        values = [float(x) for x in text.replace(",", " ").split()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas, got {text!r}")
+    if not values:
+        raise argparse.ArgumentTypeError("expected at least one number")
+    return values
+
+
+def _clean(obj: Any) -> Any:
+    """Make numpy scalars/arrays and NaN JSON-safe (NaN -> null)."""
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover
+        np = None
+    if np is not None:
+        if isinstance(obj, np.ndarray):
+            return _clean(obj.tolist())
+        if isinstance(obj, np.generic):
+            return _clean(obj.item())
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def print_json(obj: Any) -> None:
+    json.dump(_clean(obj), sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+def to_json_text(obj: Any) -> str:
+    return json.dumps(_clean(obj), indent=2) + "\n"
+
+
+def check_output_path(path: str | os.PathLike[str], force: bool) -> Path:
+    """Refuse to overwrite an existing file unless ``force``; the parent must exist."""
+    p = Path(path)
+    if p.exists() and not force:
+        raise UserError(f"{p}: already exists; pass --force to overwrite it")
+    if not p.parent.exists():
+        raise UserError(f"{p}: folder {p.parent} does not exist")
+    return p
+
+
+def write_atomic(path: str | os.PathLike[str], writer: Callable[[Path], None]) -> Path:
+    """Call ``writer(tmp_path)`` then rename onto ``path`` so a crash never leaves half a file."""
+    p = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".part", dir=p.parent or ".")
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        writer(tmp_path)
+        os.replace(tmp_path, p)
+    finally:
+        if tmp_path.exists():
+            tmp_path.unlink()
+    return p
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    return write_atomic(path, lambda tmp: tmp.write_text(text))
