@@ -178,7 +178,7 @@ def boat_from_dict(data: dict[str, Any], source: str = "<boat>") -> model.Boat:
     """Validate a parsed boat file and build the :class:`Boat` (raises :class:`UserError`)."""
     ctx = _Ctx(source)
     boat = _build(ctx, "", model.Boat, data)
-    if boat is not None:
+    if boat is not None and not ctx.problems:  # cross checks only on a well-formed file
         from forces.boat.validate import cross_checks
 
         ctx.problems.extend(cross_checks(boat, source))

@@ -56,7 +56,9 @@ def _sail_areas(boat: Any) -> tuple[dict[str, float], list[str]]:
     from forces.aero import build_aero
 
     model = build_aero(boat)
-    return dict(model.sail_areas_m2), list(getattr(model, "warnings", ()))
+    inv = model.inventory()
+    areas = {str(s["name"]): float(s["area_m2"]) for s in inv["sails"]}
+    return areas, list(model.warnings)
 
 
 def run_check(args: argparse.Namespace) -> int:
