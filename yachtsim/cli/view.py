@@ -1,0 +1,134 @@
+"""`yachtsim view FILE`: show an MCAP run log (ours or any foxglove MCAP) or a polar JSON in rerun.
+
+Writes an .rrd with ``--rerun OUT.rrd``; opens a viewer when a display is there (always with
+``--spawn``, otherwise when no ``--rerun`` is given). When there is no display, or the viewer
+cannot start, the recording goes next to the input as ``FILE.rrd``. Never waits on a viewer for
+more than a few seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "view", help="show a run log (.mcap) or a polar (.json) in rerun",
+        description="Show an MCAP run log (yachtsim's, or any MCAP with foxglove LocationFix / "
+        "FrameTransform channels) or a VPP polar JSON in rerun: 3-D boat, wind arrows, track, "
+        "plots and map, with a default layout. Without a display the .rrd is written to a file.")
+    p.add_argument("file", help="run log (.mcap) or polar (.json with tws_kn, twa_deg, speed_kn)")
+    p.add_argument("--rerun", metavar="OUT.rrd", help="write the rerun recording to this file")
+    p.add_argument("--spawn", action="store_true", help="open the rerun viewer (needs a display)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.add_argument("--json", action="store_true", help="print a JSON summary")
+    p.set_defaults(func=run)
+
+
+def _load_polar(path: Path) -> dict[str, Any] | None:
+    import json
+
+    from forces.errors import UserError
+
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise UserError(f"{path}: not a readable polar JSON ({exc.__class__.__name__})") from None
+    if isinstance(data, dict) and isinstance(data.get("polar"), dict):
+        data = data["polar"]
+    if not isinstance(data, dict) or not {"tws_kn", "twa_deg", "speed_kn"} <= set(data):
+        raise UserError(f"{path}: polar JSON needs the keys tws_kn, twa_deg, speed_kn")
+    return data
+
+
+def run(args: argparse.Namespace) -> int:
+    from forces.errors import UserError
+    from yachtsim.cli.common import check_output_path, print_json, write_atomic
+
+    src = Path(args.file)
+    if not src.is_file():
+        raise UserError(f"{src}: no such file")
+    from logs import rerun_view as rv
+
+    is_polar = src.suffix.lower() == ".json"
+    out: Path | None = None
+    display = rv.has_display()
+    if args.rerun:
+        out = check_output_path(args.rerun, args.force)
+    elif not display:  # nowhere to show it: the .rrd goes next to the input
+        out = check_output_path(src.with_suffix(".rrd"), args.force)
+    spawn = bool(display and (args.spawn or out is None))
+
+    if is_polar:
+        polar = _load_polar(src)
+        try:
+            rv._polar_arrays(polar)
+        except (ValueError, TypeError) as exc:
+            raise UserError(f"{src}: {exc}") from None
+        summary: dict[str, Any] = {"file": str(src), "kind": "polar",
+                                   "tws_kn": list(polar["tws_kn"])}
+
+        def emit(rec: Any) -> None:
+            rv.log_polar(rec, polar)
+
+        blueprint = rv.polar_blueprint()
+    else:
+        from logs.mcap_reader import LogFormatError, read_run
+
+        try:
+            data = read_run(src)
+        except LogFormatError as exc:
+            raise UserError(str(exc)) from None
+        if not data.tracks:
+            raise UserError(f"{src}: no boat track (no yachtsim state, FrameTransform or "
+                            "LocationFix channel)")
+        summary = {"file": str(src), "kind": "run", "ours": data.ours, "complete": data.complete,
+                   "boats": {b: int(len(tr.get("t_s", ()))) for b, tr in data.tracks.items()}}
+
+        def emit(rec: Any) -> None:
+            rv.log_run(rec, data.tracks, meshes=data.meshes, origin_lat_deg=data.origin_lat_deg,
+                       origin_lon_deg=data.origin_lon_deg, origin_alt_m=data.origin_alt_m,
+                       start_epoch_ns=data.start_epoch_ns or None)
+
+        blueprint = rv.run_blueprint(list(data.tracks))
+
+    def write(tmp: Path) -> None:
+        rec = rv.open_recording(tmp, blueprint=blueprint, recording_id=src.stem)
+        try:
+            emit(rec)
+        finally:
+            rv.close_recording(rec)
+
+    if out is not None:
+        write_atomic(out, write)
+        summary["rrd"] = str(out)
+    spawned = False
+    if spawn:
+        rec = rv.open_recording(None, spawn=True, blueprint=blueprint, recording_id=src.stem)
+        spawned = rv.viewer_attached(rec)
+        if spawned:
+            try:
+                emit(rec)
+            finally:
+                rv.close_recording(rec, timeout_s=5.0)
+        else:
+            rv.close_recording(rec)
+            if out is None:  # the viewer did not start: keep the result in a file
+                out = check_output_path(src.with_suffix(".rrd"), args.force)
+                write_atomic(out, write)
+                summary["rrd"] = str(out)
+    summary["viewer"] = spawned
+    if args.json:
+        print_json(summary)
+    else:
+        where = f"wrote {out}" if out is not None else ""
+        if spawned:
+            where = (where + "; " if where else "") + "sent to the rerun viewer"
+        if spawn and not spawned:
+            where = (where + "; " if where else "") + "no viewer could be started"
+        if args.spawn and not display:
+            where = (where + "; " if where else "") + "no display for --spawn"
+        print(f"{src}: {summary.get('kind')} {where}".rstrip())
+    return 0
