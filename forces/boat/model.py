@@ -54,6 +54,13 @@ class Hull:
     lcf_m: float | None = param("longitudinal centre of flotation, aft of FP", "m", None)
     freeboard_fwd_m: float = param("freeboard at the bow", "m", 1.0, min=0.0)
     freeboard_aft_m: float = param("freeboard at the stern", "m", 0.8, min=0.0)
+    measured_freeboard_fwd_m: float | None = param(
+        "with offsets_file: freeboard measured afloat in measurement trim at the file's "
+        "forward freeboard station (ORC 4.1; None: flotation from mass.mass_kg, else z = 0 "
+        "of the file is the sailing waterline)", "m", None)
+    measured_freeboard_aft_m: float | None = param(
+        "with offsets_file: freeboard measured at the aft freeboard station (ORC 4.1)", "m",
+        None)
     # --- transom (ORC 6.6) ---
     transom_beam_m: float = param("waterline beam at the transom at rest", "m", 0.0, min=0.0)
     transom_depth_m: float = param("immersion of the transom at rest", "m", 0.0, min=0.0)
@@ -81,8 +88,18 @@ class Hull:
     # --- form (c) ---
     offsets_file: str | None = param("ORC offsets file (.OFF), relative to the boat file", "",
                                      None)
-    material: str = param("hull construction for the length factor (ORC Table 6.3)", "",
-                          "standard", choices=("standard", "light", "heavy"))
+    material: str = param("hull construction for the length factor (ORC Table 6.3): carbon "
+                          "1.000, light 0.995, cored 0.990, solid 0.985; standard = cored, "
+                          "heavy = solid", "",
+                          "standard", choices=("standard", "light", "heavy", "carbon", "cored",
+                                               "solid"))
+    forward_accommodation: bool = param("forward accommodation (ORC 6.8 gyradius item 5)", "",
+                                        False)
+    cruiser_racer: bool = param("cruiser/racer division, IMS appendix 1 (ORC 6.8 item 7)", "",
+                                False)
+    carbon_rudder: bool = param("carbon-fibre rudder (ORC 6.8 gyradius item 6)", "", False)
+    light_lifelines: bool = param("titanium/carbon lifeline elements (ORC 6.8 item 9)", "",
+                                  False)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -174,6 +191,12 @@ class Propeller:
     st4_m: float = param("ST4, strut dimension", "m", 0.0, min=0.0)
     st5_m: float = param("ST5, strut dimension", "m", 0.0, min=0.0)
     pip_m: float = param("PIP, aperture / in-line dimension", "m", 0.0, min=0.0)
+    apt_m: float = param("APT, aperture top width (ORC eq. 6.28; 0: not measured)", "m", 0.0,
+                         min=0.0)
+    aph_m: float = param("APH, aperture height (ORC eq. 6.29; 0: not measured)", "m", 0.0,
+                         min=0.0)
+    apb_m: float = param("APB, aperture bottom width (ORC eq. 6.30; 0: not measured)", "m",
+                         0.0, min=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -195,6 +218,13 @@ class Stability:
                                 "(inclining test)", "m", None)
     lps_deg: float | None = param("limit of positive stability", "deg", None, min=60.0,
                                   max=180.0)
+    dss_area_m2: float = param("Dynamic Stability System foil planform area (0: no DSS)",
+                               "m^2", 0.0, min=0.0)
+    dss_arm_m: float = param("DSS foil lateral lever arm from the centreline", "m", 0.0,
+                             min=0.0)
+    dss_cl: float = param("DSS foil working lift coefficient", "", 0.3, min=0.0, max=1.5)
+    dss_max_fraction: float = param("DSS righting moment cap, fraction of the hull RM at "
+                                    "25 deg heel", "", 0.25, min=0.0, max=1.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -231,8 +261,15 @@ class RigConfig:
     whisker_pole: bool = param("whisker pole for the jib downwind", "", False)
     non_manual_power: bool = param("non-manual power used for sail handling (ORC 3.7)", "",
                                    False)
+    non_manual_power_use: str = param("what the non-manual power drives (ORC Table 3.1): rig, "
+                                      "sheets or all", "", "sheets",
+                                      choices=("rig", "sheets", "all"))
     carbon_mast: bool = param("carbon mast (ORC 6.8 pitch gyradius)", "", False)
+    fiber_rigging: bool = param("PBO/carbon standing rigging (ORC 6.8: 0.2 x default weight)",
+                                "", False)
     furling_mainsail: bool = param("in-mast or in-boom furling mainsail", "", False)
+    inner_forestay_adjustable: bool = param("adjustable inner forestay (counts as a second "
+                                            "backstay in ORC Table 5.2)", "", False)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -260,6 +297,11 @@ class Rig:
     mdl2_m: float | None = param("MDL2, mast top longitudinal dimension (None: MDL1)", "m",
                                  None, min=0.0)
     mast_weight_kg: float | None = param("mast weight (None: ORC default)", "kg", None, min=0.0)
+    rigging_weight_kg: float | None = param("standing-rigging wire weight for the windage "
+                                            "(ORC eq. 5.31; None: aero default 0.0065 x "
+                                            "displacement)", "kg", None, min=0.0)
+    rigging_non_round: bool = param("non-round (rod/profiled) rigging: windage Cd 0.25 "
+                                    "instead of 1.0 (ORC Table 5.10)", "", False)
     x_mast_m: float | None = param("mast position aft of FP (None: J aft of the bow)", "m",
                                    None)
     config: RigConfig = field(default_factory=RigConfig)
@@ -400,6 +442,10 @@ class Boat:
     mizzen: Mizzen | None = None
     mass: MassProperties = field(default_factory=MassProperties)
     dynamics: Dynamics = field(default_factory=Dynamics)
+    division: str = param("ORC division for the non-manual power factor (ORC Table 3.1)", "",
+                          "performance", choices=("performance", "cruiser_racer"))
+    dynamic_allowance: bool = param("dynamic allowance applies (ORC 3.6: IMS Appendix 1 "
+                                    "cruiser/racer, or older than 30 years)", "", False)
     description: str = param("free text: source of the data, what is invented", "", "")
     source_file: str = param("path of the file this boat was loaded from (set by the loader)",
                              "", "")
