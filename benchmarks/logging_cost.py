@@ -5,24 +5,18 @@ pose (-> /tf, PoseInFrame, LocationFix) and two part angles. The figure includes
 deferred encoding (flushes) and the close. Prints µs per step and % of a nominal 1 ms step;
 ``--json`` prints one JSON object.
 
-    python benchmarks/logging.py [--steps 15000] [--json]
+    python benchmarks/logging_cost.py [--steps 15000] [--json]
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import math
 import os
 import sys
-
-# This file is named like the stdlib module: drop its folder from the path before anything
-# (rerun, foxglove) imports ``logging``.
-_HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:] = [p for p in sys.path if os.path.abspath(p or os.curdir) != _HERE]
-
-import argparse  # noqa: E402
-import json  # noqa: E402
-import math  # noqa: E402
-import tempfile  # noqa: E402
-import time  # noqa: E402
+import tempfile
+import time
 
 STATE_KEYS = ["speed_kn", "heel_deg", "heading_deg", "twa_deg", "tws_kn", "awa_deg", "aws_kn",
               "leeway_deg", "rudder_deg", "north_m", "east_m", "pitch_deg", "yaw_rate_deg_s"]

@@ -1,0 +1,1 @@
+"""Built-in CSV column mappings (TOML package data)."""
