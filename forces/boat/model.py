@@ -218,6 +218,8 @@ class Stability:
                                 "(inclining test)", "m", None)
     lps_deg: float | None = param("limit of positive stability", "deg", None, min=60.0,
                                   max=180.0)
+    water_ballast_kg: float = param("water ballast in the windward tank when filled (ORC 3.4.4; "
+                                    "arm 0.9 x crew arm)", "kg", 0.0, min=0.0)
     dss_area_m2: float = param("Dynamic Stability System foil planform area (0: no DSS)",
                                "m^2", 0.0, min=0.0)
     dss_arm_m: float = param("DSS foil lateral lever arm from the centreline", "m", 0.0,

@@ -1,0 +1,1040 @@
+"""The hydrodynamic model: :func:`build_hydro` (once per boat), :func:`resistance_orc` (ORC
+chapter 6, the VPP view) and :func:`hydro_forces_body` (6-DOF body forces for the simulator).
+
+See ``docs/hydro.md`` for the API, every formula and every deviation from ORC.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
+from forces.boat.model import Boat, Foil
+from forces.constants import NU_WATER, RHO_WATER, G
+from forces.errors import UserError
+from forces.hydro import dsyhs, induced, propeller, residuary, transom, viscous, waves
+from forces.hydro import heel as heel_drag
+from forces.hydro.lift import foil_coefficients
+from forces.stability.righting import StabilityModel, build_stability
+
+FN_STEP = 0.0025
+FN_GRID = np.arange(0, 1001) * FN_STEP  # 0 .. 2.5, uniform (fast lookup)
+HEEL_STEP_DEG = 5.0
+HEEL_GRID_DEG = np.linspace(0.0, 90.0, 19)
+
+COMPONENTS = ("viscous_canoe", "viscous_keel", "viscous_bulb", "viscous_rudder",
+              "viscous_centreboard", "viscous_dss", "viscous_lift", "trim_tab", "propeller",
+              "residuary_canoe", "residuary_heel", "residuary_appendages", "induced_hull",
+              "induced_appendages", "transom", "rail_under", "waves")
+
+# element groups of the appendage strips (ORC view)
+G_KEEL, G_BULB, G_RUDDER, G_BOARD = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class HydroModel:
+    """Everything boat-dependent, precomputed by :func:`build_hydro` (SI units)."""
+
+    name: str
+    hp: HullParameters
+    stability: StabilityModel
+    rr_method: str
+    rho: float
+    nu: float
+    # canoe body
+    lsm1_m: float
+    wsa_m2: float
+    wsa_heel_rad: np.ndarray
+    wsa_heel_factor: np.ndarray
+    fn_grid: np.ndarray
+    rr_up_n: np.ndarray  # canoe RR on fn_grid, upwind (material length factor)
+    rr_down_n: np.ndarray
+    rr_app_n: np.ndarray  # appendage RR
+    drr20_n: np.ndarray  # heeled RR change at 20 deg
+    transom_imm_m: np.ndarray  # transom immersion on fn_grid
+    transom_beam_m: float
+    length_composite_m: np.ndarray  # L (Table 6.1) on fn_grid, downwind
+    # appendage strips (ORC view): chord, kf, wetted, group, long-keel canoe-cf flag,
+    # immersion element index
+    strip_chord_m: np.ndarray
+    strip_kf: np.ndarray
+    strip_wetted_m2: np.ndarray
+    strip_group: np.ndarray
+    strip_canoe_cf: np.ndarray
+    strip_elem: np.ndarray
+    elem_root_depth_m: np.ndarray  # immersion of each element at heel
+    elem_lat_m: np.ndarray
+    elem_incl_rad: np.ndarray
+    elem_span_m: np.ndarray
+    elem_orc_count: np.ndarray  # 1: counted in the ORC view, 0: windward bilge board
+    centreboard_area_m2: float
+    centreboard_formula: bool  # ORC eq. 6.10 (centreboard) vs strips (dagger/bilge)
+    keel_area_m2: float
+    keel_wetted_m2: float
+    rudder_area_m2: float  # physical, all blades
+    trim_tab: bool
+    pipa_m2: float
+    dss_area_m2: float
+    # induced (ORC view)
+    slope_hull_m2: float  # d(CL A)/d leeway, hull
+    slope_keel_m2: float
+    slope_rudder_m2: float  # physical area; x rudder_area_factor(heel)
+    slope_board_m2: float
+    bwl_over_tc: float
+    hull_asym: bool
+    te_hull_m: float
+    te_app_m: float  # MHSD (canting rules applied)
+    z_keel_root_m: float
+    trough_weight: float
+    use_funsteady: bool
+    lvr: float
+    # waves
+    raw_length_m: float
+    raw_shape: float
+    raw_energy_row: np.ndarray  # f(Vt) at RAW_TWS_KN for this boat's length
+    gyr: float
+    kyy_m: float
+    # body model (stacked lifting surfaces: 0 hull, 1 keel, then boards, rudders)
+    foil_names: tuple[str, ...]
+    foil_root_m: np.ndarray  # (nf, 3) boat coordinates: x aft of FP, y stbd, z above WL
+    foil_span_dir: np.ndarray  # (nf, 3) body frame unit span direction (root -> tip)
+    foil_normal: np.ndarray  # (nf, 3) body frame unit normal (lift basis)
+    foil_span_m: np.ndarray
+    foil_cp_x_m: np.ndarray  # CP longitudinal offset from root point (aft +)
+    foil_area_m2: np.ndarray
+    foil_slope: np.ndarray  # per rad, CL basis
+    foil_cd0: np.ndarray
+    foil_stall: np.ndarray
+    foil_width: np.ndarray
+    foil_cd90: np.ndarray
+    foil_induced_k: np.ndarray
+    foil_speed_factor: np.ndarray
+    foil_rudder: np.ndarray  # 1 for rudders (rudder angle + downwash)
+    foil_tab_gain: np.ndarray  # d alpha / d tab (keel)
+    downwash_k: float  # eps = downwash_k * CL_keel
+    hull_asym_foil: bool
+    hull_resistance_n: np.ndarray  # (n_fn, n_heel) canoe + appendage RR + transom + prop
+    hull_point_m: np.ndarray  # (3,) boat coordinates of the resistance centre
+    origin_x_default_m: float
+    foil_wet_mask: np.ndarray  # 0 for the hull (never emerges)
+    foil_hull_mask: np.ndarray
+    foil_qcoef: np.ndarray  # 0.5 rho (speed factor)^2 area
+    foil_rudder_idx: np.ndarray
+    keel_index: int
+    has_rudder: bool
+    n_hull_keel: int
+    inv_sqrt_gl: float
+    scalar_cache: tuple = ()  # per-foil float tuples for the batch-of-one path
+    notes: tuple[str, ...] = ()
+    validity: tuple[str, ...] = ()
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def rm4_m(self) -> float:
+        """ORC eq. 4.29: vertical centre of lateral resistance RM4 = 0.43 Tmax."""
+        return self.stability.rm4_m
+
+
+@dataclass(frozen=True)
+class HydroResult:
+    """ORC chapter-6 resistance at a batch of states (arrays broadcast to one shape)."""
+
+    components: dict[str, np.ndarray]
+    total_N: np.ndarray
+    leeway_rad: np.ndarray
+    fn: np.ndarray
+    fn_composite: np.ndarray
+    length_composite_m: np.ndarray
+    wetted_area_m2: np.ndarray
+    side_force_hull_N: np.ndarray
+    side_force_appendages_N: np.ndarray
+    effective_draft_m: np.ndarray
+    cl_keel: np.ndarray
+    cl_rudder: np.ndarray
+
+
+# --------------------------------------------------------------------------------------
+# build
+
+
+def _foil_root_x(f: Foil, hp: HullParameters, kind: str) -> float:
+    if f.x_root_le_m is not None:
+        return f.x_root_le_m
+    cmean = 0.5 * (f.root_chord_m + f.tip_chord_m)
+    if kind == "keel":
+        return hp.lcb_m - 0.25 * cmean
+    if kind == "rudder":
+        return 0.95 * hp.lwl_m - 0.25 * cmean
+    return hp.lcb_m - 0.25 * cmean - 0.1 * hp.lwl_m
+
+
+def _foil_root_z(f: Foil, hp: HullParameters, kind: str) -> float:
+    if f.z_root_m is not None:
+        return f.z_root_m
+    return -hp.tc_m if kind in ("keel", "board") else 0.0
+
+
+def _immersed_fraction(root_depth: np.ndarray, lat: np.ndarray, incl: np.ndarray,
+                       span: np.ndarray, heel: np.ndarray) -> np.ndarray:
+    """Immersed span fraction of a foil at heel (static waterplane). ``root_depth`` > 0 below
+    the water upright, ``lat`` its lateral position (+ starboard), ``incl`` tip outboard
+    inclination (signed: + tip to starboard), heel + starboard down."""
+    sh, ch = np.sin(heel), np.cos(heel)
+    d_root = root_depth * ch + lat * sh
+    grad = np.sin(incl) * sh + np.cos(incl) * ch
+    out = np.maximum(-d_root, 0.0) / np.maximum(span * grad, 1e-6)
+    return np.clip(1.0 - out, 0.0, 1.0)
+
+
+def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
+                board_down: bool = True, water_ballast: bool = False,
+                rho: float = RHO_WATER, nu: float = NU_WATER) -> HydroModel:
+    """Precompute the hydrodynamic model of ``boat`` (ORC chapter 6 and section 4.4).
+
+    ``rr_method``: "orc" (the ORC RR surfaces, 6.3.1), "dsyhs2008" (Keuning & Katgert 2008) or
+    "dsyhs1998" (Keuning & Sonnenberg 1998) for the canoe-body residuary resistance.
+    ``keel_canted``: canting keel at its maximum cant (ORC 3.4.1 second run).
+    ``board_down``: centreboard / daggerboard / bilge boards down (ORC 3.4.2-3.4.3: the VPP
+    runs with the board up and down and keeps the faster); False ignores the board.
+    ``water_ballast``: the windward tank filled (ORC 3.4.4): displacement and volume grow by
+    ``stability.water_ballast_kg``, which adds a righting moment at 0.9 x the crew arm.
+    """
+    if not board_down and boat.centreboard is not None:
+        import dataclasses
+
+        boat = dataclasses.replace(boat, centreboard=None)
+    if rr_method not in ("orc", "dsyhs2008", "dsyhs1998"):
+        raise UserError(f"rr_method = {rr_method!r}: use orc, dsyhs2008 or dsyhs1998")
+    hp = hull_parameters(boat)
+    notes: list[str] = list(hp.notes)
+    wb = boat.stability.water_ballast_kg if water_ballast else 0.0
+    if wb > 0:
+        import dataclasses
+
+        hp = dataclasses.replace(hp, displacement_kg=hp.displacement_kg + wb,
+                                 volume_m3=hp.volume_m3 + wb / rho)
+        notes.append(f"water ballast {wb:.0f} kg in the windward tank (ORC 3.4.4)")
+    g = G
+    lsm1 = hp.lsm1_m
+    vol = hp.volume_m3
+    disp = hp.displacement_kg
+    dh = dsyhs.DsyhsHull(lwl_m=hp.lwl_m, bwl_m=hp.bwl_m, tc_m=hp.tc_m, volume_m3=vol,
+                         wetted_area_m2=hp.wetted_area_m2, awp_m2=hp.awp_m2,
+                         lcb_fpp_m=hp.lcb_m, lcf_fpp_m=hp.lcf_m, cp=hp.cp, cm=hp.cm)
+    validity = tuple(dsyhs.validity_report(dh))
+    wsa_heel_rad, wsa_fac = dsyhs.heeled_wsa_factor_table(dh)
+
+    # ---------------- appendage geometry -------------------------------------------
+    chords: list[np.ndarray] = []
+    kfs: list[np.ndarray] = []
+    wets: list[np.ndarray] = []
+    groups: list[np.ndarray] = []
+    canoe_cf: list[np.ndarray] = []
+    elems: list[np.ndarray] = []
+    e_root, e_lat, e_incl, e_span, e_count = [], [], [], [], []
+    rr_elements: list[residuary.AppendageRRElement] = []
+    keel_area = keel_wet = 0.0
+    keel_span = 0.0
+    slope_keel = slope_rud = slope_board = 0.0
+    long_keel_volume = 0.0
+    k = boat.keel
+    cant = math.radians(k.max_cant_deg) if (k is not None and keel_canted) else 0.0
+
+    def add_elem(root_depth: float, lat: float, incl: float, span: float, count: int) -> int:
+        e_root.append(root_depth)
+        e_lat.append(lat)
+        e_incl.append(incl)
+        e_span.append(span)
+        e_count.append(count)
+        return len(e_root) - 1
+
+    if k is not None:
+        st = viscous.foil_strips(k.root_chord_m, k.tip_chord_m, k.span_m, k.thickness_ratio)
+        keel_area = st.planform_m2
+        keel_wet = float(st.wetted_m2.sum())
+        keel_span = k.span_m
+        long_keel = st.chord_m[0] > 0.65 * lsm1
+        ei = add_elem(hp.tc_m, 0.0, cant, k.span_m, 1)
+        chords.append(st.chord_m)
+        kfs.append(viscous.form_factor_fin(np.full(5, k.thickness_ratio)))
+        wets.append(st.wetted_m2)
+        groups.append(np.full(5, G_KEEL))
+        canoe_cf.append(np.full(5, long_keel))
+        elems.append(np.full(5, ei))
+        if long_keel:
+            notes.append("keel: top strip longer than 65 % LSM1: canoe-body friction (ORC 6.1.2)")
+        has_bulb = k.bulb_length_m > 0 and k.bulb_width_m > 0 and k.bulb_height_m > 0
+        # residuary elements: fin strips (top strip on the bulb line if > 1.5 x mean 2-4)
+        top_ratio = st.chord_m[0] / np.mean(st.chord_m[1:4])
+        for i in range(5):
+            bf = 0.0
+            if i == 0 and top_ratio > 1.5:
+                bf = 1.0
+            if i == 4 and not has_bulb:
+                bf = residuary.bulb_fraction_from_chord_ratio(st.chord_m[4] / st.chord_m[3])
+            rr_elements.append(residuary.AppendageRRElement(
+                volume_m3=float(st.volume_m3[i]) * math.cos(cant),
+                depth_m=hp.tc_m + float(st.depth_m[i]) * math.cos(cant),
+                chord_m=float(st.chord_m[i]), bulb_fraction=bf))
+        if has_bulb:
+            bl, bw, bh = k.bulb_length_m, k.bulb_width_m, k.bulb_height_m
+            b_wet = 1.10 * (bw + bh) * bl  # ORC 4.2.6 bulb
+            b_vol = 0.5 * bw * bh * bl
+            detected = bl > 1.2 * st.chord_m[4]  # ORC 6.1.2 bulb flag (friction)
+            tcr_b = bw / bl
+            chords.append(np.array([bl]))
+            kfs.append(np.array([viscous.form_factor_bulb(tcr_b) if detected
+                                 else viscous.form_factor_fin(tcr_b)]))
+            wets.append(np.array([b_wet]))
+            groups.append(np.array([G_BULB]))
+            canoe_cf.append(np.array([False]))
+            elems.append(np.array([ei]))
+            bf = residuary.bulb_fraction_from_chord_ratio(bl / st.chord_m[4])
+            rr_elements.append(residuary.AppendageRRElement(
+                volume_m3=b_vol, depth_m=hp.tc_m + (k.span_m + 0.5 * bh) * math.cos(cant),
+                chord_m=bl, bulb_fraction=bf))
+            if not detected:
+                notes.append("bulb shorter than 1.2 x the strip above: fin form factor")
+        if st.chord_m[0] > 0.5 * lsm1:
+            long_keel_volume = float(st.volume_m3.sum())
+            rr_elements = []
+            notes.append("keel chord > 50 % LSM1: keel volume added to the canoe body for RR")
+        ar_k = 2.0 * (k.span_m * math.cos(cant)) ** 2 / max(keel_area * math.cos(cant), 1e-9)
+        slope_keel = (induced.lift_slope(ar_k, math.radians(k.sweep_deg)) * keel_area
+                      * math.cos(cant))
+    for r in boat.rudders:
+        st = viscous.foil_strips(r.root_chord_m, r.tip_chord_m, r.span_m, r.thickness_ratio)
+        blades = (1.0, -1.0) if r.twin else (0.0,)
+        for side in blades:
+            depth = -_foil_root_z(r, hp, "rudder")
+            ei = add_elem(depth, side * r.lateral_offset_m,
+                          side * math.radians(r.inclination_deg), r.span_m, 1)
+            chords.append(st.chord_m)
+            kfs.append(viscous.form_factor_fin(np.full(5, r.thickness_ratio)))
+            wets.append(st.wetted_m2)
+            groups.append(np.full(5, G_RUDDER))
+            canoe_cf.append(np.zeros(5, bool))
+            elems.append(np.full(5, ei))
+        ar_r = 2.0 * r.span_m**2 / st.planform_m2
+        # ORC: rudder lift area grows with heel; for twin rudders one blade (the leeward) works
+        slope_rud += induced.lift_slope(ar_r, math.radians(r.sweep_deg)) * st.planform_m2
+    rudder_area = sum(viscous.foil_strips(r.root_chord_m, r.tip_chord_m, r.span_m,
+                                          r.thickness_ratio).planform_m2 * (2 if r.twin else 1)
+                      for r in boat.rudders)
+    cb = boat.centreboard
+    cb_area = 0.0
+    cb_formula = False
+    if cb is not None:
+        st = viscous.foil_strips(cb.root_chord_m, cb.tip_chord_m, cb.span_m, cb.thickness_ratio)
+        mid = 0.5 * (cb.root_chord_m + cb.tip_chord_m)
+        cb_area = 2.0 * cb.span_m * (cb.tip_chord_m + 2 * mid + cb.root_chord_m) / 4.0  # 6.11
+        cb_formula = cb.kind == "centreboard"
+        sides = (1.0, -1.0) if cb.kind == "bilgeboards" else (0.0,)
+        for side in sides:
+            count = 1 if side >= 0 else 0  # ORC view: the leeward board only
+            ei = add_elem(-_foil_root_z(cb, hp, "board"), side * cb.lateral_offset_m,
+                          side * math.radians(cb.inclination_deg), cb.span_m, count)
+            chords.append(st.chord_m)
+            kfs.append(viscous.form_factor_fin(np.full(5, cb.thickness_ratio)))
+            wets.append(st.wetted_m2)
+            groups.append(np.full(5, G_BOARD))
+            canoe_cf.append(np.zeros(5, bool))
+            elems.append(np.full(5, ei))
+        ar_b = 2.0 * cb.span_m**2 / st.planform_m2
+        slope_board = induced.lift_slope(ar_b, math.radians(cb.sweep_deg)) * st.planform_m2
+    cat = lambda xs, dt=float: np.concatenate(xs).astype(dt) if xs else np.zeros(0, dt)  # noqa: E731
+
+    # ---------------- residuary curves on the Fn(LSM1) grid -------------------------
+    fn1 = FN_GRID
+    v_grid = fn1 * math.sqrt(g * lsm1)
+    vol_rr = vol + long_keel_volume
+    L = residuary.composite_length(fn1, lsm1, hp.lsm4_m, hp.lsm6_m)
+    mat = residuary.MATERIAL_LENGTH_FACTOR[boat.hull.material]
+    if rr_method == "orc":
+        def rr_curve(length: np.ndarray) -> np.ndarray:
+            fn_l = v_grid / np.sqrt(g * length)
+            lvr_l = length / vol_rr ** (1.0 / 3.0)
+            return residuary.rr_surface_value(fn_l, lvr_l, hp.btr) * disp * 9.81 / 1000.0
+        rr_down = rr_curve(L)
+        rr_up = rr_curve(L * mat)
+        lvr_dyn = L / vol_rr ** (1.0 / 3.0)
+        if np.any((lvr_dyn < 3.0) | (lvr_dyn > 9.0)) or not 2.5 <= hp.btr <= 9.0:
+            notes.append("ORC RR surfaces: LVR/BTR outside the surface, clamped (ORC 6.3.1)")
+    else:
+        fn_lwl = v_grid / math.sqrt(g * hp.lwl_m)
+        ratio = (dsyhs.rr_ratio_2008(fn_lwl, dh) if rr_method == "dsyhs2008"
+                 else dsyhs.rr_ratio_1998(fn_lwl, dh))
+        rr_down = np.maximum(ratio, 0.0) * vol * rho * g
+        rr_up = rr_down
+        notes.append(f"canoe-body RR from {rr_method} (DSYHS; no material length factor)")
+    fn_b, keel_line, bulb_line = residuary.appendage_baseline()
+    kk, kb = residuary.appendage_rr_weights(rr_elements, lsm1, rho, g)
+    rr_app = (kk * np.interp(fn1, fn_b, keel_line) + kb * np.interp(fn1, fn_b, bulb_line))
+    drr20 = dsyhs.heel_rr_delta20(v_grid / math.sqrt(g * hp.lwl_m), dh, rho, g)
+
+    # ---------------- transom ----------------------------------------------------------
+    tb = boat.hull.transom_beam_m
+    if tb > 0:
+        ztran = -boat.hull.transom_depth_m
+        # the boat file gives the transom immersion at rest (>= 0): the lower edge is at or
+        # below the static waterline, so the overhang LSM5c - LSM1c of eq. 6.57 is 0
+        overhang = 0.0
+        imm = transom.transom_immersion(fn1, vol, lsm1, overhang, ztran)
+        # 2012 crew-forward trim: raise the transom until dry at Fn 0.35 (max 0.15 LSM1)
+        imm35 = float(transom.transom_immersion(np.array(0.35), vol, lsm1, overhang, ztran))
+        if imm35 > 0:
+            cw = crew_weight_kg(boat, hp)
+            per = transom.crew_trim_rise_m(cw, 0.01 * lsm1, disp, hp.awp_m2, hp.lwl_m, hp.lcf_m)
+            steps = min(math.ceil(imm35 / max(per, 1e-9)), 15)
+            imm = imm - steps * per
+            notes.append(f"transom: crew moved forward {steps} % LSM1 (ORC 6.6, 2012)")
+    else:
+        imm = np.zeros_like(fn1)
+
+    # ---------------- induced -----------------------------------------------------------
+    canting = k is not None and k.max_cant_deg > 0
+    board_cl = cb is not None and cb.kind in ("daggerboard", "centreboard")
+    twin_boards = cb is not None and cb.kind == "bilgeboards"
+    trough = 1.0
+    hull_asym = True
+    te_app = hp.mhsd_m
+    if boat.hull.mhsd_m is None and hp.source == "main_dimensions":
+        # ORC eqs. 4.16-4.20 at the deepest station (S = AMS1, depth Tmax), instead of the
+        # rough Tmax - 0.1 Tc of forces.boat.derive
+        te_app = induced.mhsd_reduced_draft(hp.ams1_m2, hp.draft_max_m, hp.btr)
+        notes.append(f"MHSD {te_app:.3f} m from ORC eqs. 4.16-4.20 (S = AMS1, depth Tmax)")
+    if cb is not None and cb.kind in ("centreboard", "daggerboard"):
+        # ORC eqs. 4.21-4.26: DEF = hull + keel draft at the board + board extension
+        depth_cb = hp.tc_m + cb.span_m
+        te_app = max(te_app, induced.mhsd_reduced_draft(hp.ams1_m2, depth_cb, hp.btr))
+    if canting and board_cl:
+        trough = 0.5
+    if canting and twin_boards:
+        trough = 0.0
+        hull_asym = False
+        te_app = max(hp.mhsd_m, hp.tc_m + cb.span_m * math.cos(math.radians(cb.inclination_deg)))
+    slope_hull = 0.5 * math.pi * hp.t_eff_m**2
+    if boat.trim_tab is not None or (canting and board_cl):
+        slope_hull = 0.0  # ORC 6.5: canard or trim-tab yachts: hull share of lift zero
+    if canting:
+        te_app = min(te_app, 0.19 * lsm1)  # table of 6.5: cut-off MHSD = 19 % length
+    # ---------------- waves, gyradius ----------------------------------------------------
+    l_raw = waves.raw_length_m(lsm1, hp.lsm4_m)
+    gyr_inc, gyr_notes = gyradius_adjustments(boat, hp, l_raw)
+    notes += gyr_notes
+    gyr, kyy = waves.pitch_gyradius(lsm1, hp.lsm4_m, gyr_inc)
+    raw_shape = waves.raw_shape_terms(l_raw, hp.bwl_m, hp.tc_m, gyr)
+    pipa = propeller.pipa_m2(boat.propeller, lsm1)
+    stab = build_stability(boat, hp, keel_canted, water_ballast_kg=wb)
+    notes += list(stab.notes)
+
+    model_kw = dict(
+        name=boat.name, hp=hp, stability=stab, rr_method=rr_method, rho=rho, nu=nu,
+        lsm1_m=lsm1, wsa_m2=hp.wetted_area_m2, wsa_heel_rad=wsa_heel_rad,
+        wsa_heel_factor=wsa_fac, fn_grid=fn1, rr_up_n=rr_up, rr_down_n=rr_down,
+        rr_app_n=rr_app, drr20_n=drr20, transom_imm_m=imm, transom_beam_m=tb,
+        length_composite_m=L,
+        strip_chord_m=cat(chords), strip_kf=cat(kfs), strip_wetted_m2=cat(wets),
+        strip_group=cat(groups, int), strip_canoe_cf=cat(canoe_cf, bool),
+        strip_elem=cat(elems, int), elem_root_depth_m=np.array(e_root, float),
+        elem_lat_m=np.array(e_lat, float), elem_incl_rad=np.array(e_incl, float),
+        elem_span_m=np.array(e_span, float), elem_orc_count=np.array(e_count, float),
+        centreboard_area_m2=cb_area, centreboard_formula=cb_formula, keel_area_m2=keel_area,
+        keel_wetted_m2=keel_wet, rudder_area_m2=rudder_area, trim_tab=boat.trim_tab is not None,
+        pipa_m2=pipa, dss_area_m2=boat.stability.dss_area_m2, slope_hull_m2=slope_hull,
+        slope_keel_m2=slope_keel,
+        slope_rudder_m2=slope_rud, slope_board_m2=slope_board,
+        bwl_over_tc=hp.bwl_m / hp.tc_m, hull_asym=hull_asym, te_hull_m=hp.t_eff_m,
+        te_app_m=te_app, z_keel_root_m=hp.tc_m, trough_weight=trough, use_funsteady=canting,
+        lvr=hp.lvr, raw_length_m=l_raw, raw_shape=raw_shape,
+        raw_energy_row=waves.wave_energy_row(l_raw / waves.FT), gyr=gyr, kyy_m=kyy,
+    )
+    body = _build_body(boat, hp, model_kw, keel_span, cant)
+    model_kw.update(body)
+    model_kw["notes"] = tuple(notes)
+    model_kw["validity"] = validity
+    return HydroModel(**model_kw)
+
+
+def gyradius_adjustments(boat: Boat, hp: HullParameters, l_raw_m: float
+                         ) -> tuple[float, list[str]]:
+    """Gyradius increments of ORC 6.8 items 1-9 (fraction of LSMH)."""
+    notes: list[str] = []
+    inc = 0.0
+    rig = boat.rig
+    cfg = rig.config if rig is not None else None
+    lsmh = l_raw_m
+    if rig is not None and cfg is not None:
+        stab_rm25 = None
+        st = boat.stability
+        if st.gz_m:
+            arr = np.array(st.gz_m)
+            stab_rm25 = float(np.interp(25.0, arr[:, 0], arr[:, 1])) * hp.displacement_kg * G
+        elif st.rm25_Nm is not None:
+            stab_rm25 = st.rm25_Nm
+        mast_known = rig.mast_weight_kg is not None
+        if (mast_known or cfg.carbon_mast or cfg.fiber_rigging) and stab_rm25 is not None:
+            cw = crew_weight_kg(boat, hp)
+            carm = boat.crew.arm_m if boat.crew.arm_m is not None else 0.45 * hp.beam_max_m
+            d = waves.default_mast_rig_lb_ft(rig.ig_m or rig.i_m, rig.p_m, rig.bas_m, rig.hbi_m,
+                                             rig.j_m, stab_rm25, carm, cw)
+            dmw = d["dmw_lb"] * waves.LB
+            if mast_known:
+                mwt = float(rig.mast_weight_kg)  # type: ignore[arg-type]
+            elif cfg.carbon_mast:
+                mwt = dmw * math.sqrt(70000.0 / 170000.0)
+            else:
+                mwt = dmw
+            drw = d["drw_lb"] * waves.LB
+            rw = 0.2 * drw if cfg.fiber_rigging else drw
+            z_m = (d["dmvcg_ft"] * waves.FT + rig.bas_m + rig.hbi_m)
+            z_r = (d["drvcg_ft"] * waves.FT + rig.bas_m + rig.hbi_m)
+            lm = rig.p_m + rig.bas_m + rig.hbi_m
+            di = (mwt - dmw) * (z_m**2 + lm**2 / 12.0) + (rw - drw) * z_r**2
+            k0 = 0.222 * (hp.lsm4_m + lsmh) / 2.0
+            k2 = max(k0**2 + di / hp.displacement_kg, 1e-6)
+            adj = 0.5 * (math.sqrt(k2) - k0) / lsmh
+            inc += adj
+            notes.append(f"gyradius: mast/rigging adjustment {adj:+.4f} (ORC 6.8 items 1-2)")
+        if not mast_known:
+            total = cfg.spreaders + (cfg.forestay_adjust != "none") + cfg.running_backstays
+            inc += 0.002 * max(6 - total, 0)
+    if boat.mizzen is not None:
+        inc += 0.002
+    fwd = 0.004 if boat.hull.forward_accommodation else 0.0
+    cr = 0.006 if boat.hull.cruiser_racer else 0.0
+    if fwd + cr > 0 and rig is not None:
+        from forces.stability.righting import upwind_sail_area_and_arm
+
+        sa, _ = upwind_sail_area_and_arm(boat, hp)
+        sav = sa / (hp.displacement_kg / 1025.0) ** (2.0 / 3.0)
+        lft = l_raw_m / waves.FT
+        f = (0.6763 * lft + 19.6926 - sav) / (0.2263 * lft + 2.6926)
+        inc += (fwd + cr) * min(max(f, 0.0), 1.0)
+    if boat.hull.carbon_rudder:
+        inc -= 0.003
+    if boat.hull.light_lifelines:
+        inc -= 0.005
+    return inc, notes
+
+
+def _build_body(boat: Boat, hp: HullParameters, kw: dict, keel_span: float, cant: float
+                ) -> dict:
+    """Stacked lifting surfaces and the resistance table for :func:`hydro_forces_body`."""
+    names: list[str] = ["hull"]
+    roots = [[0.35 * hp.lwl_m, 0.0, 0.0]]
+    span_dir = [[0.0, 0.0, 1.0]]
+    normals = [[0.0, 1.0, 0.0]]
+    spans = [max(hp.t_eff_m, 1e-3)]
+    cp_x = [0.0]
+    lat_area = hp.lwl_m * hp.tc_m * 0.8
+    areas = [lat_area]
+    slopes = [kw["slope_hull_m2"] / lat_area]
+    cd0 = [0.0]
+    stall = [math.radians(25.0)]
+    width = [math.radians(5.0)]
+    cd90 = [1.0]
+    ind_k = [lat_area / (2 * math.pi * hp.t_eff_m**2)]
+    spd = [1.0]
+    rud = [0.0]
+    tab_gain = [0.0]
+    speed_ref = 2.0  # m/s reference for the profile-drag Reynolds number
+    rho = kw["rho"]
+
+    def cd0_of(f: Foil) -> float:
+        st = viscous.foil_strips(f.root_chord_m, f.tip_chord_m, f.span_m, f.thickness_ratio)
+        c = viscous.strip_drag_coefficients(np.array(speed_ref), st.chord_m,
+                                            viscous.form_factor_fin(f.thickness_ratio))
+        return float((c * st.wetted_m2).sum() / st.planform_m2)
+
+    def add(name: str, f: Foil, kind: str, root_x: float, lat: float, incl: float,
+            te: float, speed_factor: float, is_rudder: bool, extra_cd0: float = 0.0) -> None:
+        st = viscous.foil_strips(f.root_chord_m, f.tip_chord_m, f.span_m, f.thickness_ratio)
+        a = st.planform_m2
+        ar = 2.0 * f.span_m**2 / a
+        slope = induced.lift_slope(ar, math.radians(f.sweep_deg))
+        names.append(name)
+        z_root = _foil_root_z(f, hp, kind)
+        roots.append([root_x, lat, z_root])
+        span_dir.append([0.0, math.sin(incl), math.cos(incl)])
+        normals.append([0.0, math.cos(incl), -math.sin(incl)])
+        spans.append(f.span_m)
+        cmean = 0.5 * (f.root_chord_m + f.tip_chord_m)
+        # quarter chord of the mean chord at 45 % span, with sweep
+        cp_x.append(0.25 * cmean + 0.45 * f.span_m * math.tan(math.radians(f.sweep_deg))
+                    + 0.25 * (f.root_chord_m - cmean))
+        areas.append(a)
+        slopes.append(slope)
+        cd0.append(cd0_of(f) + extra_cd0)
+        stall.append(1.2 / slope + 2 * math.radians(2.0))
+        width.append(math.radians(2.0))
+        cd90.append(1.8)
+        ind_k.append(a / (2 * math.pi * te**2))
+        spd.append(speed_factor)
+        rud.append(1.0 if is_rudder else 0.0)
+        tab_gain.append(0.0)
+
+    k = boat.keel
+    if k is not None:
+        extra = 0.0
+        if k.bulb_length_m > 0 and k.bulb_width_m > 0 and k.bulb_height_m > 0:
+            st = viscous.foil_strips(k.root_chord_m, k.tip_chord_m, k.span_m, k.thickness_ratio)
+            b_wet = 1.10 * (k.bulb_width_m + k.bulb_height_m) * k.bulb_length_m
+            c = viscous.strip_drag_coefficients(np.array(speed_ref), np.array([k.bulb_length_m]),
+                                                viscous.form_factor_bulb(k.bulb_width_m
+                                                                         / k.bulb_length_m))
+            extra = float(c[0]) * b_wet / st.planform_m2
+        te_k = kw["te_app_m"]
+        add("keel", k, "keel", _foil_root_x(k, hp, "keel"), 0.0, cant, te_k, 1.0, False, extra)
+        if boat.trim_tab is not None:
+            e = min(boat.trim_tab.chord_m / max(0.5 * (k.root_chord_m + k.tip_chord_m), 1e-6), 1)
+            th = math.acos(2 * e - 1)
+            tau = 1 - (th - math.sin(th)) / math.pi
+            tab_gain[-1] = tau * min(boat.trim_tab.span_m / k.span_m, 1.0)
+    cb = boat.centreboard
+    if cb is not None:
+        sides = (1.0, -1.0) if cb.kind == "bilgeboards" else (0.0,)
+        for side in sides:
+            incl = side * math.radians(cb.inclination_deg)
+            add(f"{cb.kind}{'' if side == 0 else ('_stbd' if side > 0 else '_port')}", cb,
+                "board", _foil_root_x(cb, hp, "board"), side * cb.lateral_offset_m, incl,
+                hp.tc_m + cb.span_m, 1.0, False)
+    for j, r in enumerate(boat.rudders):
+        sides = (1.0, -1.0) if r.twin else (0.0,)
+        for side in sides:
+            incl = side * math.radians(r.inclination_deg)
+            nm = f"rudder{j if j else ''}{'' if side == 0 else ('_stbd' if side > 0 else '_port')}"
+            z_root = _foil_root_z(r, hp, "rudder")
+            te_r = max(-z_root, 0.0) + r.span_m
+            add(nm, r, "rudder", _foil_root_x(r, hp, "rudder"), side * r.lateral_offset_m,
+                incl, te_r, 0.9, True)
+    # keel downwash at the rudder: eps = 1.5 CL_keel / (pi AR_keel) (van Oossanen 1993)
+    if k is not None:
+        st = viscous.foil_strips(k.root_chord_m, k.tip_chord_m, k.span_m, k.thickness_ratio)
+        ar_k = 2 * k.span_m**2 / st.planform_m2
+        dw = 1.5 / (math.pi * ar_k)
+    else:
+        dw = 0.0
+    # hull resistance table (n_fn, n_heel): canoe viscous + RR (downwind length) + heel RR +
+    # appendage RR + transom + propeller; appendage viscous is in the foils' CD0
+    fn = kw["fn_grid"]
+    v = fn * math.sqrt(G * kw["lsm1_m"])
+    heel = np.radians(HEEL_GRID_DEG)
+    V, H = np.meshgrid(v, heel, indexing="ij")
+    area = kw["wsa_m2"] * np.interp(H, kw["wsa_heel_rad"], kw["wsa_heel_factor"])
+    rv = viscous.canoe_viscous(V, area, kw["lsm1_m"], rho, kw["nu"])
+    rr = (kw["rr_down_n"][:, None] + kw["rr_app_n"][:, None]
+          + kw["drr20_n"][:, None] * dsyhs.heel_rr_scale(H))
+    q = 0.5 * rho * V * V
+    tr = transom.transom_drag(q, kw["transom_imm_m"][:, None], kw["transom_beam_m"],
+                              hp.ams1_m2, rv) if kw["transom_beam_m"] > 0 else 0.0 * q
+    prop = q * (0.81 * kw["pipa_m2"] + 0.013 * kw["dss_area_m2"])
+    table = np.maximum(rv + rr + tr + prop, 0.0)
+    return dict(
+        foil_names=tuple(names), foil_root_m=np.array(roots, float),
+        foil_span_dir=np.array(span_dir, float), foil_normal=np.array(normals, float),
+        foil_span_m=np.array(spans, float), foil_cp_x_m=np.array(cp_x, float),
+        foil_area_m2=np.array(areas, float), foil_slope=np.array(slopes, float),
+        foil_cd0=np.array(cd0, float), foil_stall=np.array(stall, float),
+        foil_width=np.array(width, float), foil_cd90=np.array(cd90, float),
+        foil_induced_k=np.array(ind_k, float), foil_speed_factor=np.array(spd, float),
+        foil_rudder=np.array(rud, float), foil_tab_gain=np.array(tab_gain, float),
+        downwash_k=dw, hull_asym_foil=kw["hull_asym"], hull_resistance_n=table,
+        hull_point_m=np.array([hp.lcb_m, 0.0, -0.3 * hp.tc_m]),
+        origin_x_default_m=hp.lcb_m,
+        foil_wet_mask=np.array([0.0] + [1.0] * (len(names) - 1)),
+        foil_hull_mask=np.array([1.0] + [0.0] * (len(names) - 1)),
+        foil_qcoef=0.5 * rho * np.array(spd, float) ** 2 * np.array(areas, float),
+        foil_rudder_idx=np.flatnonzero(np.array(rud) > 0),
+        keel_index=names.index("keel") if "keel" in names else -1,
+        has_rudder=any(x > 0 for x in rud),
+        n_hull_keel=2 if "keel" in names else 1,
+        inv_sqrt_gl=1.0 / math.sqrt(G * kw["lsm1_m"]),
+        scalar_cache=tuple(
+            (float(roots[k][0]), float(roots[k][1]), float(roots[k][2]), float(span_dir[k][1]),
+             float(span_dir[k][2]), float(spans[k]), float(cp_x[k]), float(normals[k][1]),
+             float(normals[k][2]), float(slopes[k]), float(cd0[k]), float(stall[k]),
+             float(width[k]), float(cd90[k]), float(ind_k[k]),
+             float(0.5 * rho * spd[k] ** 2 * areas[k]), bool(rud[k]), float(tab_gain[k]),
+             k > 0)
+            for k in range(len(names))),
+    )
+
+
+# --------------------------------------------------------------------------------------
+# ORC view
+
+
+def resistance_orc(model: HydroModel, speed_ms, heel_rad, side_force_N, tws_ms,
+                   twa_rad=None, drive_N=None) -> HydroResult:
+    """ORC chapter 6 resistance (N) by component at speed, heel (magnitude), heeling force
+    FHA and true wind speed; see docs/hydro.md for every component."""
+    m = model
+    v = np.abs(np.asarray(speed_ms, float))
+    phi = np.abs(np.asarray(heel_rad, float))
+    fs = np.abs(np.asarray(side_force_N, float))
+    tws = np.asarray(tws_ms, float)
+    twa = np.asarray(np.radians(40.0) if twa_rad is None else np.abs(twa_rad), float)
+    v, phi, fs, tws, twa = np.broadcast_arrays(v, phi, fs, tws, twa)
+    rho = m.rho
+    q = 0.5 * rho * v * v
+    qs = np.maximum(q, 1e-3)
+    sq = math.sqrt(G * m.lsm1_m)
+    fn1 = v / sq
+    fng = m.fn_grid
+    upwind = twa < 0.5 * np.pi
+    # canoe body viscous at the heeled wetted area (6.2, 6.4)
+    wsa = heel_drag.heeled_wetted_area(m.wsa_m2, m.wsa_heel_rad, m.wsa_heel_factor, phi)
+    rv_canoe = viscous.canoe_viscous(v, wsa, m.lsm1_m, rho, m.nu)
+    # residuary
+    rr_up = np.interp(fn1, fng, m.rr_up_n)
+    rr_dn = np.interp(fn1, fng, m.rr_down_n)
+    rr_canoe = np.where(upwind, rr_up, rr_dn)
+    rr_heel = heel_drag.heeled_residuary_delta(np.interp(fn1, fng, m.drr20_n), phi)
+    rr_app = np.interp(fn1, fng, m.rr_app_n)
+    L = np.interp(fn1, fng, m.length_composite_m)
+    # induced: lift lines (6.5)
+    tcla = fs / qs
+    a_h = m.slope_hull_m2
+    a_r = m.slope_rudder_m2 * induced.rudder_area_factor(phi)
+    a_a = m.slope_keel_m2 + a_r + m.slope_board_m2
+    b0 = induced.hull_asymmetry_yaw_rad(phi, m.bwl_over_tc) if m.hull_asym else 0.0 * phi
+    lee = (tcla + a_h * b0) / np.maximum(a_h + a_a, 1e-9)
+    f_h = qs * a_h * (lee - b0)  # shares of FHA (qs: continuous down to V = 0)
+    f_a = qs * a_a * lee
+    # corrections of the appendage effective draft (6.35-6.44)
+    beff = induced.keel_root_factor(tws, fn1, m.z_keel_root_m, m.lsm1_m, m.lvr, rho, G,
+                                    m.trough_weight)
+    fun = induced.funsteady(tws, m.hp.volume_m3) if m.use_funsteady else 1.0
+    te_a = m.te_app_m * beff * fun
+    # appendage viscous by strips, immersed fraction at heel, lift-dependent drag
+    frac_e = _immersed_fraction(m.elem_root_depth_m, m.elem_lat_m, m.elem_incl_rad,
+                                m.elem_span_m, phi[..., None]) * m.elem_orc_count
+    frac = frac_e[..., m.strip_elem]
+    cd = viscous.strip_drag_coefficients(v[..., None], m.strip_chord_m, m.strip_kf, m.nu)
+    cd = np.where(m.strip_canoe_cf, viscous.cf_canoe(v, m.lsm1_m, m.nu)[..., None] * 1.05, cd)
+    a_keel = m.keel_area_m2
+    cl_k = np.where(a_a > 0, f_a * (m.slope_keel_m2 / np.maximum(a_a, 1e-9)), 0.0) / np.maximum(
+        qs * max(a_keel, 1e-9), 1e-9)
+    cl_r = np.where(a_a > 0, f_a * (a_r / np.maximum(a_a, 1e-9)), 0.0) / np.maximum(
+        qs * max(m.rudder_area_m2, 1e-9), 1e-9)
+    dcd_k = viscous.lift_drag_increment(cl_k)
+    dcd_r = viscous.lift_drag_increment(cl_r)
+    grp = m.strip_group
+    wet = m.strip_wetted_m2 * frac
+    d_strip = q[..., None] * cd * wet
+    comp = {}
+    for name, gi in (("viscous_keel", G_KEEL), ("viscous_bulb", G_BULB),
+                     ("viscous_rudder", G_RUDDER), ("viscous_centreboard", G_BOARD)):
+        sel = grp == gi
+        comp[name] = d_strip[..., sel].sum(-1) if sel.any() else 0.0 * v
+    if m.centreboard_formula:
+        sel = grp == G_BOARD
+        frac_cb = frac[..., sel].mean(-1) if sel.any() else 1.0
+        comp["viscous_centreboard"] = 0.006 * q * m.centreboard_area_m2 * frac_cb  # 6.10
+    wet_k = wet[..., (grp == G_KEEL) | (grp == G_BULB)].sum(-1) if m.keel_area_m2 else 0.0 * v
+    wet_r = wet[..., grp == G_RUDDER].sum(-1) if (grp == G_RUDDER).any() else 0.0 * v
+    comp["viscous_lift"] = q * (dcd_k * wet_k + dcd_r * wet_r)
+    if m.trim_tab:
+        comp["trim_tab"] = -q * viscous.trim_tab_cd_diff(f_a * (m.slope_keel_m2 / np.maximum(
+            a_a, 1e-9)), qs, a_keel) * m.keel_wetted_m2
+    else:
+        comp["trim_tab"] = 0.0 * v
+    comp["propeller"] = q * 0.81 * m.pipa_m2
+    # DSS foil friction (ORC 4.4.4 gives no formula): 0.0065 q 2 A (centreboard-like)
+    comp["viscous_dss"] = 0.0065 * q * 2.0 * m.dss_area_m2
+    comp["viscous_canoe"] = rv_canoe
+    comp["residuary_canoe"] = rr_canoe
+    comp["residuary_heel"] = rr_heel
+    comp["residuary_appendages"] = rr_app
+    di_h = induced.induced_drag(f_h, v, m.te_hull_m, rho) if a_h > 0 else 0.0 * v
+    di_a = induced.induced_drag(f_a, v, np.maximum(te_a, 1e-3), rho)
+    base = sum(comp[c] for c in comp)
+    drive = base if drive_N is None else np.abs(np.asarray(drive_N, float))
+    mult = induced.heel_multiplier(phi, drive / np.maximum(fs, 1e-9))
+    comp["induced_hull"] = di_h * mult
+    comp["induced_appendages"] = di_a * mult
+    if m.transom_beam_m > 0:
+        imm = np.interp(fn1, fng, m.transom_imm_m)
+        comp["transom"] = transom.transom_drag(q, imm, m.transom_beam_m, m.hp.ams1_m2, rv_canoe)
+    else:
+        comp["transom"] = 0.0 * v
+    from forces.hydro.rail_under import rail_under_drag
+
+    comp["rail_under"] = rail_under_drag(rr_dn, phi)
+    comp["waves"] = waves.added_resistance_waves(v, tws, twa, m.raw_length_m, m.raw_shape,
+                                                 energy_row=m.raw_energy_row)
+    shape = v.shape
+    for c in COMPONENTS:
+        x = comp[c]
+        if not (isinstance(x, np.ndarray) and x.shape == shape):
+            comp[c] = np.broadcast_to(np.asarray(x, float), shape)
+    comp = {c: comp[c] for c in COMPONENTS}
+    total = sum(comp.values())
+    fn_l = v / np.sqrt(G * L)
+    lee = np.minimum(lee, 0.5 * np.pi)  # reported leeway capped at 90 deg (V -> 0)
+    return HydroResult(components=comp, total_N=total, leeway_rad=lee, fn=fn1, fn_composite=fn_l,
+                       length_composite_m=L, wetted_area_m2=wsa, side_force_hull_N=f_h,
+                       side_force_appendages_N=f_a, effective_draft_m=te_a + 0 * v,
+                       cl_keel=cl_k, cl_rudder=cl_r)
+
+
+# --------------------------------------------------------------------------------------
+# body forces (simulator)
+
+
+def hydro_forces_body(model: HydroModel, nu_r, euler, rudder_rad, tab_rad=0.0,
+                      origin_x_m=None, origin_z_m=0.0):
+    """Hydrodynamic force and moment in body axes about the body origin (see docs/hydro.md).
+
+    ``nu_r`` (..., 6) water-relative (u, v, w, p, q, r); ``euler`` (..., 3) (phi, theta, psi);
+    ``rudder_rad`` (...) rudder angle (+: bow turns to starboard); ``tab_rad`` keel trim-tab
+    angle (same sign convention as the rudder); the origin lies ``origin_x_m`` aft of FP
+    (default LCB) and ``origin_z_m`` above the waterline. Returns (F (...,3), M (...,3), parts).
+
+    Written component by component (no np.cross / np.stack on the hot path) for speed.
+    """
+    m = model
+    nu_r = np.asarray(nu_r, float)
+    ox = m.origin_x_default_m if origin_x_m is None else origin_x_m
+    oz = origin_z_m
+    if nu_r.size == 6 and np.size(euler) == 3 and np.size(rudder_rad) == 1 \
+            and np.size(tab_rad) == 1 and np.size(ox) == 1 and np.size(oz) == 1:
+        return _body_scalar(m, nu_r, euler, rudder_rad, tab_rad, float(ox), float(oz))
+    u, v, w, p, q, r = (nu_r[..., k, None] for k in range(6))  # (..., 1)
+    phi = np.asarray(euler, float)[..., 0]
+    # ---- lifting surfaces (..., nf) ----------------------------------------------------
+    roots = m.foil_root_m
+    sdy, sdz = m.foil_span_dir[:, 1], m.foil_span_dir[:, 2]
+    sh = np.sin(phi)[..., None]
+    ch = np.cos(phi)[..., None]
+    # immersed span at heel (static waterplane): root depth and depth gradient along span
+    root_depth = roots[:, 1] * sh - roots[:, 2] * ch
+    grad = sdy * sh + sdz * ch
+    span = m.foil_span_m
+    dry = np.minimum(np.maximum(-root_depth, 0.0) / np.maximum(grad, 1e-6), span) * m.foil_wet_mask
+    s_cp = 0.45 * span + 0.55 * dry
+    ox = np.asarray(ox, float)
+    oz = np.asarray(oz, float)
+    rx = ox[..., None] - (roots[:, 0] + m.foil_cp_x_m)  # (nf,) or (..., nf)
+    ry = roots[:, 1] + sdy * s_cp
+    rz = (oz[..., None] - roots[:, 2]) + sdz * s_cp
+    upx = u + q * rz - r * ry
+    upy = v + r * rx - p * rz
+    upz = w + p * ry - q * rx
+    ny, nz = m.foil_normal[:, 1], m.foil_normal[:, 2]
+    a = upx
+    b = upy * ny + upz * nz
+    spd2 = a * a + b * b
+    sp = np.sqrt(spd2) + 1e-9
+    alpha = np.arctan2(b, a)
+    if m.hull_asym_foil:
+        b0 = np.sign(phi) * induced.hull_asymmetry_yaw_rad(phi, m.bwl_over_tc)
+        alpha = alpha - m.foil_hull_mask * b0[..., None]
+    rud = np.asarray(rudder_rad, float)[..., None]
+    tab = np.asarray(tab_rad, float)[..., None]
+    alpha = alpha + m.foil_tab_gain * tab
+    ik = m.keel_index
+    if ik >= 0 and m.has_rudder:
+        # keel downwash at the rudder from the keel's attached-flow lift
+        ak = alpha[..., ik]
+        cl_k = m.foil_slope[ik] * np.sin(ak) * np.cos(ak)
+        alpha = alpha + m.foil_rudder * (rud - (m.downwash_k * cl_k)[..., None])
+    else:
+        alpha = alpha + m.foil_rudder * rud
+    cl, cd, wgt = foil_coefficients(alpha, m.foil_slope, m.foil_cd0, m.foil_stall,
+                                    m.foil_width, m.foil_cd90, m.foil_induced_k)
+    qf = m.foil_qcoef * spd2 * (1.0 - dry / span)
+    # lift along (b x - a n)/|U|, drag along -(a x + b n)/|U|
+    fx = qf * (cl * b - cd * a) / sp
+    fn_ = -qf * (cl * a + cd * b) / sp
+    fy = fn_ * ny
+    fz = fn_ * nz
+    # ---- canoe-body resistance: bilinear table in (Fn on LSM1, |heel|) -----------------
+    hx = ox - m.hull_point_m[0]
+    hz = oz - m.hull_point_m[2]
+    uhx = u[..., 0] + q[..., 0] * hz
+    uhy = v[..., 0] + r[..., 0] * hx - p[..., 0] * hz
+    vh = np.sqrt(uhx * uhx + uhy * uhy)
+    tf = vh * m.inv_sqrt_gl / FN_STEP
+    i = np.minimum(tf.astype(int), len(m.fn_grid) - 2)
+    tf = tf - i
+    th = np.abs(phi) * (1.0 / math.radians(HEEL_STEP_DEG))
+    j = np.minimum(th.astype(int), len(HEEL_GRID_DEG) - 2)
+    th = np.minimum(th - j, 1.0)
+    t = m.hull_resistance_n
+    r0 = t[i, j] + (t[i, j + 1] - t[i, j]) * th
+    r1 = t[i + 1, j] + (t[i + 1, j + 1] - t[i + 1, j]) * th
+    res = r0 + (r1 - r0) * tf
+    # forward resistance along the flow, fading with cos^2 of the hull drift (crossflow of a
+    # sliding hull is the hull surface's post-stall drag)
+    k = res * uhx * uhx / (vh * vh * vh + 1e-12)
+    frx = -k * uhx
+    fry = -k * uhy
+    F = np.empty(phi.shape + (3,))
+    M = np.empty(phi.shape + (3,))
+    F[..., 0] = fx.sum(-1) + frx
+    F[..., 1] = fy.sum(-1) + fry
+    F[..., 2] = fz.sum(-1)
+    M[..., 0] = (ry * fz - rz * fy).sum(-1) - hz * fry
+    M[..., 1] = (rz * fx - rx * fz).sum(-1) + hz * frx
+    M[..., 2] = (rx * fy - ry * fx).sum(-1) + hx * fry
+    # ---- parts (cheap views; (...) shaped) ----------------------------------------------
+    nh = m.n_hull_keel
+    yhk = fy[..., :nh]
+    ysum = yhk.sum(-1)
+    xb = ox[..., None] - rx[..., :nh]
+    den = np.where(np.abs(ysum) > 1e-6, ysum, 1.0)
+    ri = m.foil_rudder_idx
+    parts = {
+        "leeway_rad": np.arctan2(v[..., 0], u[..., 0]),
+        "clr_x_m": np.where(np.abs(ysum) > 1e-6, (yhk * xb).sum(-1) / den, np.nan),
+        "lift_hull_keel_N": ysum,
+        "rudder_alpha_rad": alpha[..., ri[0]] if len(ri) else 0.0 * ysum,
+        "rudder_lift_N": (qf[..., ri] * cl[..., ri]).sum(-1),
+        "rudder_drag_N": (qf[..., ri] * cd[..., ri]).sum(-1),
+        "resistance_N": res,
+        "induced_N": (qf * wgt * m.foil_induced_k * cl * cl).sum(-1),
+    }
+    return F, M, parts
+
+
+def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox: float,
+                 oz: float):
+    """Batch-of-one fast path of :func:`hydro_forces_body` in plain floats (same formulas;
+    ``tests/test_hydro_body.py`` checks it against the vectorised path)."""
+    shape = nu_r.shape[:-1]
+    u, v, w, p, q, r = (float(x) for x in nu_r.reshape(6))
+    phi = float(np.asarray(euler, float).reshape(3)[0])
+    rud = float(np.asarray(rudder_rad).reshape(()))
+    tab = float(np.asarray(tab_rad).reshape(()))
+    c = m.scalar_cache
+    sh, ch = math.sin(phi), math.cos(phi)
+    b0 = 0.0
+    if m.hull_asym_foil:
+        hh = min(abs(phi), induced.ASYM_HEEL_MAX)
+        b0 = math.copysign(math.radians((0.405 * m.bwl_over_tc * hh) ** 2), phi) if phi else 0.0
+    fxs = fys = fzs = mxs = mys = mzs = 0.0
+    ysum = yx = 0.0
+    rl = rd = ind = 0.0
+    r_alpha = 0.0
+    eps = 0.0
+    first_rudder = True
+    for k, f in enumerate(c):
+        (x0, y0, z0, sdy, sdz, span, cpx, ny, nz, slope, cd0, stall, width, cd90, indk, qc,
+         is_r, tabg, wet_mask) = f
+        dry = 0.0
+        if wet_mask:
+            rd_ = y0 * sh - z0 * ch
+            if rd_ < 0.0:
+                dry = min(-rd_ / max(sdy * sh + sdz * ch, 1e-6), span)
+        s_cp = 0.45 * span + 0.55 * dry
+        rx = ox - (x0 + cpx)
+        ry = y0 + sdy * s_cp
+        rz = (oz - z0) + sdz * s_cp
+        upx = u + q * rz - r * ry
+        upy = v + r * rx - p * rz
+        upz = w + p * ry - q * rx
+        a = upx
+        b = upy * ny + upz * nz
+        spd2 = a * a + b * b
+        sp = math.sqrt(spd2) + 1e-9
+        alpha = math.atan2(b, a)
+        if k == 0:
+            alpha -= b0
+        alpha += tabg * tab
+        if k == m.keel_index and m.has_rudder:
+            eps = m.downwash_k * slope * math.sin(alpha) * math.cos(alpha)
+        if is_r:
+            alpha += rud - eps
+        sa, ca = math.sin(alpha), math.cos(alpha)
+        ae = math.asin(min(abs(sa), 1.0))
+        x = (ae - stall) / width
+        wg = 1.0 / (1.0 + math.exp(x)) if x < 700 else 0.0
+        cl = (wg * slope + (1.0 - wg) * cd90) * sa * ca
+        cc = min(abs(cl), 0.5)
+        cd = (cd0 + wg * (0.0016 * cc + 0.0032 * cc * cc + indk * cl * cl)
+              + (1.0 - wg) * cd90 * sa * sa)
+        qf = qc * spd2 * (1.0 - dry / span)
+        fx = qf * (cl * b - cd * a) / sp
+        fnn = -qf * (cl * a + cd * b) / sp
+        fy = fnn * ny
+        fz = fnn * nz
+        fxs += fx
+        fys += fy
+        fzs += fz
+        mxs += ry * fz - rz * fy
+        mys += rz * fx - rx * fz
+        mzs += rx * fy - ry * fx
+        if k < m.n_hull_keel:
+            ysum += fy
+            yx += fy * (ox - rx)
+        if is_r:
+            rl += qf * cl
+            rd += qf * cd
+            if first_rudder:
+                r_alpha = alpha
+                first_rudder = False
+        ind += qf * wg * indk * cl * cl
+    hx = ox - m.hull_point_m[0]
+    hz = oz - m.hull_point_m[2]
+    uhx = u + q * hz
+    uhy = v + r * hx - p * hz
+    vh = math.sqrt(uhx * uhx + uhy * uhy)
+    tf = vh * m.inv_sqrt_gl / FN_STEP
+    i = min(int(tf), len(m.fn_grid) - 2)
+    tf -= i
+    th = abs(phi) / math.radians(HEEL_STEP_DEG)
+    j = min(int(th), len(HEEL_GRID_DEG) - 2)
+    th = min(th - j, 1.0)
+    t = m.hull_resistance_n
+    r0 = t[i, j] + (t[i, j + 1] - t[i, j]) * th
+    r1 = t[i + 1, j] + (t[i + 1, j + 1] - t[i + 1, j]) * th
+    res = float(r0 + (r1 - r0) * tf)
+    kk = res * uhx * uhx / (vh * vh * vh + 1e-12)
+    frx, fry = -kk * uhx, -kk * uhy
+    F = np.array([fxs + frx, fys + fry, fzs]).reshape(shape + (3,))
+    M = np.array([mxs - hz * fry, mys + hz * frx, mzs + hx * fry]).reshape(shape + (3,))
+    full = shape
+    parts = {
+        "leeway_rad": np.full(full, math.atan2(v, u)),
+        "clr_x_m": np.full(full, yx / ysum if abs(ysum) > 1e-6 else np.nan),
+        "lift_hull_keel_N": np.full(full, ysum),
+        "rudder_alpha_rad": np.full(full, r_alpha),
+        "rudder_lift_N": np.full(full, rl),
+        "rudder_drag_N": np.full(full, rd),
+        "resistance_N": np.full(full, res),
+        "induced_N": np.full(full, ind),
+    }
+    return F, M, parts
+
+
+def hull_keel_lift(model: HydroModel, speed_ms, leeway_rad, heel_rad):
+    """Hull-plus-keel (and board) side force and its centre of lateral resistance as functions
+    of leeway, heel and speed, in the ORC view (leeway > 0 to leeward, heel > 0 to leeward;
+    lift > 0 to windward). Returns (lift_N, clr_x_m aft of FP). Rudder excluded (rudder 0,
+    its own surface in :func:`hydro_forces_body`)."""
+    v = np.asarray(speed_ms, float)
+    lee = np.asarray(leeway_rad, float)
+    heel = np.asarray(heel_rad, float)
+    v, lee, heel = np.broadcast_arrays(v, lee, heel)
+    nu = np.zeros(v.shape + (6,))
+    nu[..., 0] = v * np.cos(lee)
+    nu[..., 1] = -v * np.sin(lee)  # starboard tack: sliding to port
+    eu = np.zeros(v.shape + (3,))
+    eu[..., 0] = -heel
+    _, _, parts = hydro_forces_body(model, nu, eu, np.zeros(v.shape))
+    return parts["lift_hull_keel_N"], parts["clr_x_m"]
+
+
+def pitch_radius_of_gyration_m(boat: Boat, hp: HullParameters | None = None) -> float:
+    """ORC eqs. 6.71-6.73 pitch radius of gyration K_YY (m) with the 6.8 adjustments (mast
+    and rigging, spreaders, mizzen, accommodation, carbon rudder, lifelines): the default the
+    boat model documents for ``mass.r_pitch_m``. Cheap (no build_hydro needed)."""
+    hp = hp or hull_parameters(boat)
+    l_raw = waves.raw_length_m(hp.lsm1_m, hp.lsm4_m)
+    inc, _ = gyradius_adjustments(boat, hp, l_raw)
+    return waves.pitch_gyradius(hp.lsm1_m, hp.lsm4_m, inc)[1]
