@@ -36,14 +36,14 @@ def test_hull_rm_from_gz_curve_and_odd():
 
 
 def test_crew_rm_hand_value():
-    # ORC eq. 4.1: CW = 25.8 * 11.24336^1.4262 = 813.59 kg -> 9.1415 crew of 89 kg
-    # LSM0 > 4.9 m: 7.1415 on the rail over 7.1415*0.53 = 3.785 m of deck;
-    # CARM = 2.1 (1 - (3.785/12.5)^2/3) = 2.03582 m (average half-beam, parabolic deck)
-    # eq. 4.30: (2.03582*7.1415*89 + 0.7*2*2.1*89) = 1293.96 + 261.66 = 1555.62 kg m
+    # ORC eq. 4.1: CW = 25.8 * 11.35832^1.4262 = 825.48 kg -> 9.27511 crew of 89 kg
+    # LSM0 > 4.9 m: 7.27511 on the rail over 7.27511*0.53 = 3.8558 m of deck;
+    # CARM = 2.1 (1 - (3.8558/12.5)^2/3) = 2.033395 m (average half-beam, parabolic deck)
+    # eq. 4.30: (2.033395*7.27511*89 + 0.7*2*2.1*89) = 1316.59 + 261.66 = 1578.25 kg m
     m = build_hydro(yd41())
     rm = righting_moment(m, np.radians([0.0, 20.0]), 0.0, 1.0)
-    assert rm.crew_Nm[0] == pytest.approx(1555.62 * G, rel=2e-4)
-    assert rm.crew_Nm[1] == pytest.approx(1555.62 * G * math.cos(math.radians(20)), rel=2e-4)
+    assert rm.crew_Nm[0] == pytest.approx(1578.25 * G, rel=2e-4)
+    assert rm.crew_Nm[1] == pytest.approx(1578.25 * G * math.cos(math.radians(20)), rel=2e-4)
     # crew position scales it (-1 full to leeward)
     rm2 = righting_moment(m, np.radians(20.0), 0.0, -0.5)
     assert rm2.crew_Nm == pytest.approx(-0.5 * rm.crew_Nm[1])
@@ -66,28 +66,28 @@ def test_crew_small_boat_and_sportboat_extensions():
 
 
 def test_rmv_hand_value():
-    # eq. 4.32 YD-41 at 6 kn, 20 deg: B/sqrt(AMS1) = 3.18/sqrt(1.051) = 3.101885
-    # bracket 1 - 6.25 (3.101885 - 2.1) = -5.261784 ; SLR = 6/sqrt(10.93339/0.3048) = 1.001801
-    # RMV = 5.955e-5/3 * 6500 * 10.93339 * (-5.261784) * 1.001801 * 20 = -148.7212 kg m
+    # eq. 4.32 YD-41 at 6 kn, 20 deg: B/sqrt(AMS1) = 3.4662/sqrt(1.051) = 3.381055
+    # bracket 1 - 6.25 (3.381055 - 2.1) = -7.006595 ; SLR = 6/sqrt(11.534721/0.3048) = 0.975338
+    # RMV = 5.955e-5/3 * 6500 * 11.534721 * (-7.006595) * 0.975338 * 20 = -203.4104 kg m
     m = build_hydro(yd41())
     rm = righting_moment(m, np.radians(20.0), 6 * KNOT, 1.0)
-    assert float(rm.rmv_Nm) == pytest.approx(-148.7212 * G, rel=1e-5)
+    assert float(rm.rmv_Nm) == pytest.approx(-203.4104 * G, rel=1e-5)
     assert float(righting_moment(m, np.radians(20.0), 0.0, 1.0).rmv_Nm) == 0.0
 
 
 def test_default_rm_4_33_hand_value():
     # YD-41 without stability data. SA = 0.5*16.6*5.6*1.15 + 0.5*16.9*5.4 = 99.082 m^2,
     # HA = 7.157419 + 1.8 + 0.45*2.3 = 9.992419 m
-    # x = a0 + a1*5.397270 + a2*1.822154/10.933385 + a3*99.082*9.992419/3.18^3 + a4*3.18/1.822154
-    #   = 0.00252907 ; RM1 = 1.05575 * x * 6500 * 10.933385 = 189.7533 kg m
+    # x = a0 + a1*6.402805 + a2*1.822154/11.534721 + a3*99.082*9.992419/3.4662^3
+    #     + a4*3.4662/1.822154 = 0.00292165 ; RM1 = 1.05575 * x * 6500 * 11.534721 = 231.2651 kg m
     b = dataclasses.replace(yd41(), stability=Stability())
     m = build_hydro(b)
     from forces.boat import hull_parameters
 
-    assert default_rm1_kgm(hull_parameters(b), 99.082, 9.992419) == pytest.approx(189.7533,
+    assert default_rm1_kgm(hull_parameters(b), 99.082, 9.992419) == pytest.approx(231.2651,
                                                                                    rel=1e-5)
     rm1 = float(righting_moment(m, math.radians(1.0), 0.0, 0.0).hull_Nm)
-    assert rm1 == pytest.approx(189.7533 * G, rel=2e-3)
+    assert rm1 == pytest.approx(231.2651 * G, rel=2e-3)
     # LPS: the 4.33 floor of 103 deg (90 deg for a sportboat)
     assert m.stability.lps_deg == 103.0
     assert float(righting_arm_m(m, math.radians(103.0))) == pytest.approx(0.0, abs=1e-9)
@@ -112,20 +112,20 @@ def test_canting_keel_and_dss():
 
 
 def test_vcg_gives_gm_from_main_dimensions():
-    # I_T = (0.096 + 0.89*0.596010^2)/12 * 11.9 * 3.18^3 = 0.0343461*11.9*32.1574 = 13.1433 m^4
-    # BM = 13.1433/6.05 = 2.17245 ; KB = -0.424*0.40 = -0.1696 ; GM = 2.00285 - VCG(0.3)
+    # I_T = (0.096 + 0.89*0.711173^2)/12 * 11.9 * 3.18^3 = 0.0455111*11.9*32.1574 = 17.4159 m^4
+    # BM = 17.4159/6.05 = 2.87866 ; KB = -0.424*0.40 = -0.1696 ; GM = 2.70906 - VCG(0.3)
     from forces.boat import hull_parameters
     from forces.stability.righting import metacentric_height_m
 
     hp = hull_parameters(yd41())
-    assert metacentric_height_m(hp, 0.3) == pytest.approx(1.70285, rel=1e-4)
+    assert metacentric_height_m(hp, 0.3) == pytest.approx(2.40906, rel=1e-4)
     m = build_hydro(dataclasses.replace(yd41(), stability=Stability(vcg_m=0.3)))
     rm1 = float(righting_moment(m, math.radians(1.0), 0.0, 0.0).hull_Nm)
-    assert rm1 == pytest.approx(6500 * G * 1.70285 * math.sin(math.radians(1.0)), rel=1e-3)
+    assert rm1 == pytest.approx(6500 * G * 2.40906 * math.sin(math.radians(1.0)), rel=1e-3)
 
 
 def test_water_ballast_run():
-    # ORC 3.4.4: 400 kg in the windward tank at 0.9 x CARM (2.03582 m), and a heavier boat
+    # ORC 3.4.4: 400 kg in the windward tank at 0.9 x CARM (2.033395 m), and a heavier boat
     b = yd41()
     b = dataclasses.replace(b, stability=dataclasses.replace(b.stability,
                                                              water_ballast_kg=400.0))
@@ -134,7 +134,7 @@ def test_water_ballast_run():
     rm0 = righting_moment(m0, np.radians(20.0), 3.0, 1.0)
     rm1 = righting_moment(m1, np.radians(20.0), 3.0, 1.0)
     assert float(rm1.ballast_Nm) == pytest.approx(
-        400 * 0.9 * 2.03582 * G * math.cos(math.radians(20)), rel=2e-4)
+        400 * 0.9 * 2.033395 * G * math.cos(math.radians(20)), rel=2e-4)
     assert float(rm0.ballast_Nm) == 0.0
     from forces.hydro import resistance_orc
 

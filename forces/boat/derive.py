@@ -14,19 +14,26 @@ Approximations for form (b), each a model of the hull written down here (and in
   ``Cp(n) = sqrt(pi) Gamma(n+1) / (2 Gamma(n+1.5))`` equals the hull's Cp.
 * **LSM** (ORC eq. 4.11 with l = 2): with ``s5 = A^t`` the weighted variance of ``xi`` is
   ``1/(2 n t + 3)``, so ``LSM = 3.9232 (L/2) / sqrt(2 n t + 3)``, with the section exponents
-  of the doc: t = 0.25 for LSM0 (ORC 4.2.1), 0.3 for LSM1, 0.4 for LSM4 and 0.45 for LSM6
-  (ORC Table 6.1). Depth attenuation (eq. 4.12) is neglected in the length.
-* **Sunk planes** RRLSM4/RRLSM6 (ORC Table 6.1 heights): the waterline lengthens by the
-  overhangs, taken as straight lines from the waterline ends to the sheer ends, the bow
-  overhang being 60 % of LOA - LWL.
+  of the doc: t = 0.25 for LSM0 (ORC 4.2.1) and 0.3 for LSM1 (ORC Table 6.1). This closed
+  form has no transom (A = 0 at both ends); the calibration factors below bring it to the
+  lines processing of our parametric yacht hulls (:mod:`forces.lines.parametric`, built from
+  the same main dimensions for the YD-41 and the ORC-40; comparison in ``docs/lines.md``):
+  LSM1 x 1.055, LSM0 x 1.01.
 * **Measurement trim** (LSM0) floats higher by the crew and gear weight (ORC 4.2.2) divided by
-  the waterplane area; the waterline shortens along the same overhang lines.
-* **Effective beam** B (ORC eq. 4.14) = BWL (the 3.45 sqrt(2/3) normalisation gives B = BWL
-  for elliptic sections of a fine-ended waterplane; lines processing computes it exactly).
+  the waterplane area; the waterline shortens along straight overhangs from the waterline
+  ends to the sheer ends (bow overhang 60 % of LOA - LWL).
+* **Sunk planes** RRLSM4 and RRLSM6 (ORC Table 6.1): LSM4 = 1.05 LSM1 and LSM6 = 1.02 LSM1,
+  the ratios lines processing gives on the same parametric hulls (sinking the plane fills
+  the ends).
+* **Waterplane coefficient** (if neither ``cwp`` nor ``awp_m2`` is given):
+  Cwp = 0.30 + 0.85 Cp, a fit to the same parametric hulls (modern hulls with transoms).
+* **Effective beam** B (ORC eq. 4.14, b read as the half-breadth) = 1.09 BWL, the ratio
+  lines processing gives for yacht sections on the same parametric hulls (1.08-1.10).
 * **AMS2** = AMS1 exp(-10 z_c / LSM0), z_c = 0.42 Tc the centroid depth of an elliptic
   section (ORC 4.2.5); **T** = 2.07 AMS2 / B (ORC eq. 4.15); BTR = B / T (eq. 4.13).
-* **MHSD** (ORC 4.2.6) = Tmax - 0.10 Tc (the reduced-draft contraction of the canoe body;
-  a rough estimate: give mhsd_m or an offsets file for a rated value).
+* **MHSD** (ORC 4.2.6) = 0.92 (Tmax - 0.2 Tc), the reduced-draft contraction of the canoe
+  body fitted to lines processing of the same parametric hulls (no bulb credit DeltaD:
+  give ``mhsd_m`` or an offsets file for a rated value).
 """
 
 from __future__ import annotations
@@ -156,7 +163,7 @@ def _from_main_dimensions(boat: Boat) -> HullParameters:
         awp = h.awp_m2
         cwp = h.cwp if h.cwp is not None else awp / (lwl * bwl)
     else:
-        cwp = h.cwp if h.cwp is not None else 0.18 + 0.86 * cp  # Larsson & Eliasson fig. 3.22 fit
+        cwp = h.cwp if h.cwp is not None else 0.30 + 0.85 * cp  # fit: see module doc
         awp = cwp * lwl * bwl
     if h.wetted_area_m2 is not None:
         wsa = h.wetted_area_m2
@@ -172,7 +179,7 @@ def _from_main_dimensions(boat: Boat) -> HullParameters:
     tmax = h.draft_max_m if h.draft_max_m is not None else tc + keel_depth
     mass = boat.mass.mass_kg if boat.mass.mass_kg is not None else vol * RHO_WATER
     n = area_curve_exponent(cp)
-    lsm1 = h.lsm1_m if h.lsm1_m is not None else lsm_closed_form(lwl, n, 0.3)
+    lsm1 = h.lsm1_m if h.lsm1_m is not None else 1.055 * lsm_closed_form(lwl, n, 0.3)
     # overhang slopes (horizontal growth of the waterline per metre of rise)
     over = max(loa - lwl, 0.0)
     k_fwd = 0.6 * over / max(h.freeboard_fwd_m, 0.05)
@@ -182,22 +189,15 @@ def _from_main_dimensions(boat: Boat) -> HullParameters:
     cw = default_crew_weight_kg(lsm0_guess, mass)
     rise = (cw * 1.16) / (RHO_WATER * awp)
     l_meas = max(lwl - rise * (k_fwd + k_aft), 0.8 * lwl)
-    lsm0 = h.lsm0_m if h.lsm0_m is not None else lsm_closed_form(l_meas, n, 0.25)
-    lvr = lsm1 / vol ** (1.0 / 3.0)
-    # sunk planes of ORC Table 6.1
-    def sunk(c_fwd: float, c_aft: float, power: float, t: float) -> float:
-        z_f = lsm1 * c_fwd * lvr**power
-        z_a = lsm1 * c_aft * lvr**power
-        return lsm_closed_form(lwl + k_fwd * z_f + k_aft * z_a, n, t)
-
-    lsm4 = h.lsm4_m if h.lsm4_m is not None else sunk(0.736, 1.105, -2.15, 0.4)
-    lsm6 = h.lsm6_m if h.lsm6_m is not None else sunk(0.093, 0.140, -1.2, 0.45)
+    lsm0 = h.lsm0_m if h.lsm0_m is not None else 1.01 * lsm_closed_form(l_meas, n, 0.25)
+    lsm4 = h.lsm4_m if h.lsm4_m is not None else 1.05 * lsm1
+    lsm6 = h.lsm6_m if h.lsm6_m is not None else 1.02 * lsm1
     ams1 = h.ams1_m2 if h.ams1_m2 is not None else amax
     ams2 = h.ams2_m2 if h.ams2_m2 is not None else ams1 * math.exp(-10.0 * 0.42 * tc / lsm0)
-    b_eff = h.b_eff_m if h.b_eff_m is not None else bwl
+    b_eff = h.b_eff_m if h.b_eff_m is not None else 1.09 * bwl
     t_eff = h.t_eff_m if h.t_eff_m is not None else 2.07 * ams2 / b_eff
     btr = h.btr if h.btr is not None else b_eff / t_eff
-    mhsd = h.mhsd_m if h.mhsd_m is not None else tmax - 0.10 * tc
+    mhsd = h.mhsd_m if h.mhsd_m is not None else 0.92 * (tmax - 0.2 * tc)
     given_lpp = all(getattr(h, k) is not None for k in ("lsm0_m", "lsm1_m", "b_eff_m", "t_eff_m"))
     return HullParameters(
         source="lpp" if given_lpp else "main_dimensions",
