@@ -92,26 +92,27 @@ def test_rail_under_hand_value():
 
 def test_raw_hand_value():
     # eq. 6.62 for the YD-41 at 3.3 m/s, TWS 12 kn, TWA 40 deg (feet/pounds, see waves.py):
-    # L = 0.3194 (2*10.93339 + 10.43049) = 10.31574 m = 33.8443 ft
-    # f(Vt) 25/45-ft baselines at 12 kn: 9.975 + (8.8443/20)(7.481 - 9.975) = 8.87212
-    # f(L30) = 0.5059 log10(33.8443/30) + 1 = 1.026491 ; f(beta) = 1
-    # bracket = 0.00146 + 0.010395 (0.231235 - 0.25) + (5.23^-3.24395 - 5.23^-3.327)/8.494
-    #           + 0.000166 (7.95 - 4.443) + 0.00191 (0.328098 - 0.325) = 0.00192358
-    # R = 0.64*2*64*33.8443*8.87212*0.55*1.026491*0.00192358 = 26.7136 lbf = 118.828 N
+    # L = 0.3194 (2*11.534721 + 12.111457) = 11.236779 m = 36.86607 ft
+    # f(Vt) 25/45-ft baselines at 12 kn: 9.975 + (11.86607/20)(7.481 - 9.975) = 8.495301
+    # f(L30) = 0.5059 log10(36.86607/30) + 1 = 1.045281 ; f(beta) = 1
+    # bracket = 0.00146 + 0.010395 (0.238640 - 0.25) + (5.23^-3.533578 - 5.23^-3.327)/8.494
+    #           + 0.000166 (7.95 - 4.443) + 0.00191 (0.314364 - 0.325) = 0.00176507
+    # R = 0.64*2*64*36.86607*8.495301*0.55*1.045281*0.00176507 = 26.0347 lbf = 115.808 N
     m = model()
     r = resistance_orc(m, 3.3, 0.0, 0.0, 12 * KNOT, twa_rad=np.radians(40))
-    assert float(r.components["waves"]) == pytest.approx(118.828, rel=1e-4)
+    assert float(r.components["waves"]) == pytest.approx(115.808, rel=1e-4)
     # no RAW downwind (f(beta) clipped at 0), more RAW in more wind
     r2 = resistance_orc(m, 3.3, 0.0, 0.0, [12 * KNOT, 20 * KNOT], twa_rad=[np.pi, 0.7])
-    assert r2.components["waves"][0] == 0.0 and r2.components["waves"][1] > 118.828
+    assert r2.components["waves"][0] == 0.0 and r2.components["waves"][1] > 115.808
 
 
 def test_pitch_gyradius():
-    # eq. 6.71-6.73 YD-41: LSMH = 10.31574, KYY = 0.222 (10.43049 + 10.31574)/2 = 2.302832
-    # GYR = 0.223235 + 0.008 (2 spreader sets: 0.002 x (6 - 2)) = 0.231235
+    # eq. 6.71-6.73 YD-41: LSMH = 0.3194 (2*11.534721 + 12.111457) = 11.236779,
+    # KYY = 0.222 (12.111457 + 11.236779)/2 = 2.591654, KYY/LSMH = 0.230640
+    # GYR = 0.230640 + 0.008 (2 spreader sets: 0.002 x (6 - 2)) = 0.238640
     m = model()
-    assert m.gyr == pytest.approx(0.231235, abs=1e-6)
-    assert m.kyy_m == pytest.approx(0.231235 * 10.31574, rel=1e-5)
+    assert m.gyr == pytest.approx(0.238640, abs=1e-6)
+    assert m.kyy_m == pytest.approx(0.238640 * 11.236779, rel=1e-5)
 
 
 def test_transom_continuous_and_hoerner():
@@ -147,15 +148,15 @@ def test_appendage_options_change_the_right_components():
 
 
 def test_mhsd_reduced_draft_hand_value():
-    # ORC eqs. 4.16-4.20, YD-41: S = AMS1 = 1.051, depth Tmax = 2.3, BTR = 5.39727
-    # xxb = sqrt(4*1.051/(pi*5.39727)) = 0.497931 ; xxy/xxb = 4.619112
-    # xxr1 = 0.5 (4.619112 + sqrt(4.619112^2 + 0.25*5.39727^2 - 1)) = 4.937237
-    # xxr2 = sqrt(4.937237^2 - 0.5 (1 + 0.5*5.39727)) = 4.746261
-    # xxy1 = 0.497931 (4.746261 - 0.25 (0.25*5.39727^2 - 1)/4.746261) = 2.198533
-    # MHSD = 0.92 * 2.198533 = 2.022651
-    assert induced.mhsd_reduced_draft(1.051, 2.3, 5.39727) == pytest.approx(2.022651, rel=1e-5)
+    # ORC eqs. 4.16-4.20, YD-41: S = AMS1 = 1.051, depth Tmax = 2.3, BTR = 6.402805
+    # xxb = sqrt(4*1.051/(pi*6.402805)) = 0.457163 ; xxy/xxb = 5.031026
+    # xxr1 = 0.5 (5.031026 + sqrt(5.031026^2 + 0.25*6.402805^2 - 1)) = 5.454909
+    # xxr2 = sqrt(5.454909^2 - 0.5 (1 + 0.5*6.402805)) = 5.258834
+    # xxy1 = 0.457163 (5.258834 - 0.25 (0.25*6.402805^2 - 1)/5.258834) = 2.203136
+    # MHSD = 0.92 * 2.203136 = 2.026885
+    assert induced.mhsd_reduced_draft(1.051, 2.3, 6.402805) == pytest.approx(2.026885, rel=1e-5)
     m = model()
-    assert m.te_app_m == pytest.approx(2.022651, rel=1e-5)
+    assert m.te_app_m == pytest.approx(2.026885, rel=1e-5)
 
 
 def test_gyradius_adjustments():

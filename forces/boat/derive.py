@@ -31,9 +31,9 @@ Approximations for form (b), each a model of the hull written down here (and in
   lines processing gives for yacht sections on the same parametric hulls (1.08-1.10).
 * **AMS2** = AMS1 exp(-10 z_c / LSM0), z_c = 0.42 Tc the centroid depth of an elliptic
   section (ORC 4.2.5); **T** = 2.07 AMS2 / B (ORC eq. 4.15); BTR = B / T (eq. 4.13).
-* **MHSD** (ORC 4.2.6) = 0.92 (Tmax - 0.2 Tc), the reduced-draft contraction of the canoe
-  body fitted to lines processing of the same parametric hulls (no bulb credit DeltaD:
-  give ``mhsd_m`` or an offsets file for a rated value).
+* **MHSD** (ORC 4.2.6): ORC eqs. 4.16-4.20 at the deepest station, S = AMS1 and depth Tmax
+  (:func:`forces.lines.draft.reduced_draft`); no bulb/winglet credit DeltaD (4.27): give
+  ``mhsd_m`` or an offsets file for a rated value.
 """
 
 from __future__ import annotations
@@ -41,6 +41,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from forces.boat.model import Boat
 from forces.constants import RHO_WATER
@@ -197,7 +199,12 @@ def _from_main_dimensions(boat: Boat) -> HullParameters:
     b_eff = h.b_eff_m if h.b_eff_m is not None else 1.09 * bwl
     t_eff = h.t_eff_m if h.t_eff_m is not None else 2.07 * ams2 / b_eff
     btr = h.btr if h.btr is not None else b_eff / t_eff
-    mhsd = h.mhsd_m if h.mhsd_m is not None else 0.92 * (tmax - 0.2 * tc)
+    if h.mhsd_m is not None:
+        mhsd = h.mhsd_m
+    else:
+        from forces.lines.draft import reduced_draft
+
+        mhsd = 0.92 * float(reduced_draft(np.array(tmax), np.array(ams1), btr))
     given_lpp = all(getattr(h, k) is not None for k in ("lsm0_m", "lsm1_m", "b_eff_m", "t_eff_m"))
     return HullParameters(
         source="lpp" if given_lpp else "main_dimensions",

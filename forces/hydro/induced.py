@@ -108,10 +108,9 @@ def induced_drag(force_n: np.ndarray, speed_ms: np.ndarray, eff_draft_m: np.ndar
 def mhsd_reduced_draft(section_area_m2: float, depth_m: float, btr: float) -> float:
     """ORC eqs. 4.16-4.20 (and 4.21-4.26 for boards): ``0.92 xxy1`` of the "reduced draft"
     of a station with sectional area S and centreline immersed depth ``depth_m``, treating hull
-    and keel as half a slender axisymmetric body."""
-    xxb = math.sqrt(4.0 * section_area_m2 / (math.pi * btr))
-    ratio = depth_m / xxb
-    xxr1 = 0.5 * (ratio + math.sqrt(max(ratio**2 + 0.25 * btr**2 - 1.0, 0.0)))
-    xxr2 = math.sqrt(max(xxr1**2 - 0.5 * (1.0 + 0.5 * btr), 1e-9))
-    xxy1 = xxb * (xxr2 - 0.25 * (0.25 * btr**2 - 1.0) / xxr2)
-    return 0.92 * xxy1
+    and keel as half a slender axisymmetric body (:func:`forces.lines.draft.reduced_draft`)."""
+    from forces.lines.draft import reduced_draft
+
+    xxy1 = reduced_draft(np.array(depth_m, dtype=float), np.array(section_area_m2, dtype=float),
+                         btr)
+    return 0.92 * float(xxy1)

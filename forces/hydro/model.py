@@ -401,11 +401,6 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
     trough = 1.0
     hull_asym = True
     te_app = hp.mhsd_m
-    if boat.hull.mhsd_m is None and hp.source == "main_dimensions":
-        # ORC eqs. 4.16-4.20 at the deepest station (S = AMS1, depth Tmax), instead of the
-        # rough Tmax - 0.1 Tc of forces.boat.derive
-        te_app = induced.mhsd_reduced_draft(hp.ams1_m2, hp.draft_max_m, hp.btr)
-        notes.append(f"MHSD {te_app:.3f} m from ORC eqs. 4.16-4.20 (S = AMS1, depth Tmax)")
     if cb is not None and cb.kind in ("centreboard", "daggerboard"):
         # ORC eqs. 4.21-4.26: DEF = hull + keel draft at the board + board extension
         depth_cb = hp.tc_m + cb.span_m
