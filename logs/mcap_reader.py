@@ -290,6 +290,8 @@ def _iter_records(path: Path) -> tuple[list[tuple], bool]:
 def read_run(path: str | os.PathLike[str]) -> RunData:
     """Read a log into `RunData` (tracks, meshes, metadata, origin, start epoch)."""
     path = Path(path)
+    if path.is_dir():
+        raise LogFormatError(f"{path}: is a folder; give an .mcap file")
     if not path.is_file():
         raise LogFormatError(f"{path}: no such file")
     records, complete = _iter_records(path)

@@ -476,10 +476,21 @@ class LiveView:
 
 # ---------------------------------------------------------------------------- polars
 def _polar_arrays(polar: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
-    tws = np.asarray(polar["tws_kn"], float).reshape(-1)
-    twa = np.asarray(polar["twa_deg"], float).reshape(-1)
-    raw = [[np.nan if v is None else v for v in row] for row in polar["speed_kn"]]
-    spd = np.asarray(raw, float)
+    def arr(key: str, value: Any) -> np.ndarray:
+        try:
+            return np.asarray(value, float)
+        except (TypeError, ValueError):
+            shown = repr(value)
+            shown = shown if len(shown) <= 40 else shown[:37] + "..."
+            raise ValueError(f"{key} = {shown}: must be numbers") from None
+
+    tws = arr("tws_kn", polar["tws_kn"]).reshape(-1)
+    twa = arr("twa_deg", polar["twa_deg"]).reshape(-1)
+    try:
+        rows = [list(r) for r in polar["speed_kn"]]
+    except TypeError:
+        raise ValueError("speed_kn: must be a list of rows (one per TWS) of speeds") from None
+    spd = arr("speed_kn", [[np.nan if v is None else v for v in row] for row in rows])
     sails = polar.get("sail")
     if spd.shape == (len(twa), len(tws)) and len(twa) != len(tws):
         spd = spd.T

@@ -31,7 +31,8 @@ Approximations for form (b), each a model of the hull written down here (and in
   lines processing gives for yacht sections on the same parametric hulls (1.08-1.10).
 * **AMS2** = AMS1 exp(-10 z_c / LSM0), z_c = 0.42 Tc the centroid depth of an elliptic
   section (ORC 4.2.5); **T** = 2.07 AMS2 / B (ORC eq. 4.15); BTR = B / T (eq. 4.13).
-* **MHSD** (ORC 4.2.6): ORC eqs. 4.16-4.20 at the deepest station, S = AMS1 and depth Tmax
+* **MHSD** (ORC 4.2.6): 0.92 x ORC eqs. 4.16-4.20 at the deepest station, S = AMS1 and
+  depth Tmax (the 0.92 is this code's calibration factor)
   (:func:`forces.lines.draft.reduced_draft`); no bulb/winglet credit DeltaD (4.27): give
   ``mhsd_m`` or an offsets file for a rated value.
 """

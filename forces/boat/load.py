@@ -195,7 +195,11 @@ def load_boat(path: str | Path) -> model.Boat:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise UserError(f"{p}: no such boat file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+    except IsADirectoryError:
+        raise UserError(f"{p}: is a folder; give a boat file (.toml)") from None
+    except UnicodeDecodeError:
+        raise UserError(f"{p}: not a text file; a boat file is UTF-8 TOML") from None
+    except PermissionError as exc:
         raise UserError(f"{p}: cannot read the boat file ({exc.__class__.__name__})") from None
     try:
         data = tomllib.loads(text)

@@ -286,10 +286,12 @@ class Rig:
     ig_m: float | None = param("IG, height of the forestay (None: equal to I)", "m", None,
                                min=0.0)
     j_m: float = param("J, foretriangle base", "m", min=0.0, min_exclusive=True)
-    isp_m: float | None = param("ISP, spinnaker hoist height (None: I)", "m", None, min=0.0)
-    spl_m: float | None = param("SPL, spinnaker pole length (None: J)", "m", None, min=0.0)
+    isp_m: float | None = param("ISP, spinnaker hoist height (None: I)", "m", None, min=0.0,
+                                min_exclusive=True)
+    spl_m: float | None = param("SPL, spinnaker pole length (None: J)", "m", None, min=0.0,
+                                min_exclusive=True)
     tps_m: float | None = param("TPS, tack point of an asymmetric spinnaker forward of the "
-                                "mast (None: J)", "m", None, min=0.0)
+                                "mast (None: J)", "m", None, min=0.0, min_exclusive=True)
     hbi_m: float = param("HBI, height of the sheerline above the waterline at the mast",
                          "m", 1.0, min=0.0)
     mdt1_m: float = param("MDT1, mast section transverse dimension", "m", 0.12, min=0.0)
@@ -317,7 +319,8 @@ class Mainsail:
     muw_m: float | None = param("MUW, upper (7/8) girth", "m", None, min=0.0)
     mtw_m: float | None = param("MTW, three-quarter girth", "m", None, min=0.0)
     mhw_m: float | None = param("MHW, half girth", "m", None, min=0.0)
-    mqw_m: float | None = param("MQW, quarter girth", "m", None, min=0.0)
+    mqw_m: float | None = param("MQW, quarter girth", "m", None, min=0.0,
+                                 min_exclusive=True)
     boom_depth_m: float = param("BD, boom depth (penalised above 0.06 E)", "m", 0.15, min=0.0)
     battens: str = param("batten configuration", "", "standard",
                          choices=("standard", "full", "none"))
@@ -347,9 +350,11 @@ class Spinnaker:
     name: str = param("sail name, unique in the boat", "")
     type: str = param("spinnaker type", "",
                       choices=("symmetric", "asymmetric_pole", "asymmetric_centreline"))
-    slu_m: float | None = param("SLU, luff length", "m", None, min=0.0)
+    slu_m: float | None = param("SLU, luff length", "m", None, min=0.0,
+                                 min_exclusive=True)
     sle_m: float | None = param("SLE, leech length (None: SLU)", "m", None, min=0.0)
-    sfl_m: float | None = param("SFL, foot length", "m", None, min=0.0)
+    sfl_m: float | None = param("SFL, foot length", "m", None, min=0.0,
+                                 min_exclusive=True)
     shw_m: float | None = param("SHW, half width", "m", None, min=0.0)
     area_m2: float | None = param("sail area when girths are not measured", "m^2", None,
                                   min=0.0, min_exclusive=True)
@@ -361,7 +366,8 @@ class FlyingHeadsail:
 
     name: str = param("sail name, unique in the boat", "")
     hlu_m: float = param("luff length", "m", min=0.0, min_exclusive=True)
-    hlp_m: float | None = param("luff perpendicular", "m", None, min=0.0)
+    hlp_m: float | None = param("luff perpendicular", "m", None, min=0.0,
+                                 min_exclusive=True)
     hfl_m: float | None = param("foot length", "m", None, min=0.0)
     hhw_m: float | None = param("half width", "m", None, min=0.0)
     area_m2: float | None = param("sail area when girths are not measured", "m^2", None,

@@ -30,6 +30,18 @@ def cross_checks(boat: Boat, file: str) -> list[str]:
         err("hull.beam_max_m", h.beam_max_m, f"must be at least hull.bwl_m = {h.bwl_m:g} m")
     if h.tc_m is not None and h.draft_max_m is not None and h.draft_max_m < h.tc_m:
         err("hull.draft_max_m", h.draft_max_m, f"must be at least hull.tc_m = {h.tc_m:g} m")
+    if h.offsets_file is None and None not in (h.lwl_m, h.bwl_m, h.tc_m):
+        box = h.bwl_m * h.tc_m  # type: ignore[operator]
+        if h.amax_m2 is not None and h.amax_m2 > box * (1 + 1e-9):
+            err("hull.amax_m2", h.amax_m2, f"must be at most hull.bwl_m x hull.tc_m = "
+                f"{box:.4g} m^2 (midship coefficient Cm <= 1)")
+        elif h.amax_m2 is not None and h.volume_m3 is not None \
+                and h.volume_m3 > h.amax_m2 * h.lwl_m * (1 + 1e-9):  # type: ignore[operator]
+            err("hull.volume_m3", h.volume_m3, f"must be at most hull.amax_m2 x hull.lwl_m = "
+                f"{h.amax_m2 * h.lwl_m:.4g} m^3 (prismatic coefficient Cp <= 1)")
+        elif h.volume_m3 is not None and h.volume_m3 > box * h.lwl_m * (1 + 1e-9):  # type: ignore[operator]
+            err("hull.volume_m3", h.volume_m3, f"must be at most hull.lwl_m x hull.bwl_m x "
+                f"hull.tc_m = {box * h.lwl_m:.4g} m^3 (block coefficient <= 1)")
     if boat.rig is None:
         out.append(f"{file}: rig is missing: required table [rig] with p_m, e_m, i_m, j_m")
     gz = boat.stability.gz_m

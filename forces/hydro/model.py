@@ -177,6 +177,53 @@ def _foil_root_z(f: Foil, hp: HullParameters, kind: str) -> float:
     return -hp.tc_m if kind in ("keel", "board") else 0.0
 
 
+IMMERSION_BAND_M = 0.05  # depth band over which a foil section goes from dry to wet (m)
+
+
+def _p_wet(x):
+    """Antiderivative of a section's wet fraction vs x = its depth + IMMERSION_BAND_M / 2 (m):
+    0 higher than the band above the static waterline, a linear ramp across it, 1 below the
+    waterline (a section at or below the waterline is fully wet, as in the ORC view)."""
+    hw = 0.5 * IMMERSION_BAND_M
+    xc = np.clip(x, -hw, hw)
+    return (xc + hw) ** 2 / (2.0 * IMMERSION_BAND_M) + np.maximum(x - hw, 0.0)
+
+
+def _wet_span(root_depth, grad, span):
+    """Immersed length of a straight foil (root depth, depth gradient along the span, span)
+    and the span position of its centre of pressure (45 % of the wet length from its
+    root-side end). Continuous in heel, also when the foil lies along the surface (heel
+    through 90 deg) or points up out of the water; the same formulas in
+    :func:`_wet_span_scalar`."""
+    root_depth = root_depth + 0.5 * IMMERSION_BAND_M
+    gs = grad * span
+    small = np.abs(gs) < 1e-6
+    ramp = np.clip((root_depth + 0.5 * gs) / IMMERSION_BAND_M + 0.5, 0.0, 1.0) * span
+    quot = (_p_wet(root_depth + gs) - _p_wet(root_depth)) / np.where(small, 1.0, grad)
+    wet = np.clip(np.where(small, ramp, quot), 0.0, span)
+    t = np.clip(0.5 + gs / IMMERSION_BAND_M, 0.0, 1.0)
+    s_cp = t * (span - 0.55 * wet) + (1.0 - t) * 0.45 * wet
+    return wet, s_cp
+
+
+def _wet_span_scalar(rd: float, grad: float, span: float) -> tuple[float, float]:
+    hw = 0.5 * IMMERSION_BAND_M
+
+    def pw(x: float) -> float:
+        xc = min(max(x, -hw), hw)
+        return (xc + hw) ** 2 / (2.0 * IMMERSION_BAND_M) + max(x - hw, 0.0)
+
+    rd += hw
+    gs = grad * span
+    if abs(gs) < 1e-6:
+        wet = min(max((rd + 0.5 * gs) / IMMERSION_BAND_M + 0.5, 0.0), 1.0) * span
+    else:
+        wet = (pw(rd + gs) - pw(rd)) / grad
+    wet = min(max(wet, 0.0), span)
+    t = min(max(0.5 + gs / IMMERSION_BAND_M, 0.0), 1.0)
+    return wet, t * (span - 0.55 * wet) + (1.0 - t) * 0.45 * wet
+
+
 def _immersed_fraction(root_depth: np.ndarray, lat: np.ndarray, incl: np.ndarray,
                        span: np.ndarray, heel: np.ndarray) -> np.ndarray:
     """Immersed span fraction of a foil at heel (static waterplane). ``root_depth`` > 0 below
@@ -810,8 +857,10 @@ def hydro_forces_body(model: HydroModel, nu_r, euler, rudder_rad, tab_rad=0.0,
     root_depth = roots[:, 1] * sh - roots[:, 2] * ch
     grad = sdy * sh + sdz * ch
     span = m.foil_span_m
-    dry = np.minimum(np.maximum(-root_depth, 0.0) / np.maximum(grad, 1e-6), span) * m.foil_wet_mask
-    s_cp = 0.45 * span + 0.55 * dry
+    wet, s_cp = _wet_span(root_depth, grad, span)
+    mask = m.foil_wet_mask  # 0 for the hull: always wet
+    wet = span - (span - wet) * mask
+    s_cp = 0.45 * span + (s_cp - 0.45 * span) * mask
     ox = np.asarray(ox, float)
     oz = np.asarray(oz, float)
     rx = ox[..., None] - (roots[:, 0] + m.foil_cp_x_m)  # (nf,) or (..., nf)
@@ -842,7 +891,7 @@ def hydro_forces_body(model: HydroModel, nu_r, euler, rudder_rad, tab_rad=0.0,
         alpha = alpha + m.foil_rudder * rud
     cl, cd, wgt = foil_coefficients(alpha, m.foil_slope, m.foil_cd0, m.foil_stall,
                                     m.foil_width, m.foil_cd90, m.foil_induced_k)
-    qf = m.foil_qcoef * spd2 * (1.0 - dry / span)
+    qf = m.foil_qcoef * spd2 * (wet / span)
     # lift along (b x - a n)/|U|, drag along -(a x + b n)/|U|
     fx = qf * (cl * b - cd * a) / sp
     fn_ = -qf * (cl * a + cd * b) / sp
@@ -921,12 +970,9 @@ def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox
     for k, f in enumerate(c):
         (x0, y0, z0, sdy, sdz, span, cpx, ny, nz, slope, cd0, stall, width, cd90, indk, qc,
          is_r, tabg, wet_mask) = f
-        dry = 0.0
+        wet, s_cp = span, 0.45 * span
         if wet_mask:
-            rd_ = y0 * sh - z0 * ch
-            if rd_ < 0.0:
-                dry = min(-rd_ / max(sdy * sh + sdz * ch, 1e-6), span)
-        s_cp = 0.45 * span + 0.55 * dry
+            wet, s_cp = _wet_span_scalar(y0 * sh - z0 * ch, sdy * sh + sdz * ch, span)
         rx = ox - (x0 + cpx)
         ry = y0 + sdy * s_cp
         rz = (oz - z0) + sdz * s_cp
@@ -953,7 +999,7 @@ def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox
         cc = min(abs(cl), 0.5)
         cd = (cd0 + wg * (0.0016 * cc + 0.0032 * cc * cc + indk * cl * cl)
               + (1.0 - wg) * cd90 * sa * sa)
-        qf = qc * spd2 * (1.0 - dry / span)
+        qf = qc * spd2 * (wet / span)
         fx = qf * (cl * b - cd * a) / sp
         fnn = -qf * (cl * a + cd * b) / sp
         fy = fnn * ny

@@ -199,6 +199,63 @@ def _trim(sh: StrippedHull, plane: Plane, vcg: float | None, wetted: bool = True
                      lcg_m=h.lcb_m, vcg_m=vcg)
 
 
+def _check_flotation(off: OffsetsFile, sh: StrippedHull, fl: Flotation,
+                     vcg_m: float | None) -> None:
+    """User mistakes in the flotation inputs: one line each (file, field, value, allowed)."""
+    from forces.errors import UserError
+
+    src = off.source
+    probs: list[str] = []
+    for name in ("freeboard_fwd_m", "freeboard_aft_m", "displacement_kg", "lcg_m",
+                 "waterline_z_m"):
+        v = getattr(fl, name)
+        if v is not None and not math.isfinite(v):
+            probs.append(f"{src}: {name} = {v}: must be a finite number")
+    if vcg_m is not None and not math.isfinite(vcg_m):
+        probs.append(f"{src}: vcg_m = {vcg_m}: must be a finite number")
+    if probs:
+        raise UserError(*probs)
+    for name in ("freeboard_fwd_m", "freeboard_aft_m"):
+        v = getattr(fl, name)
+        if v is not None and v < 0:
+            probs.append(f"{src}: {name} = {v:g}: must be at least 0 m (the water below the "
+                         "sheer)")
+    if fl.displacement_kg is not None and fl.displacement_kg <= 0:
+        probs.append(f"{src}: displacement_kg = {fl.displacement_kg:g}: must be greater than 0")
+    x0, x1 = float(sh.x.min()), float(sh.x.max())
+    if fl.lcg_m is not None and not x0 <= fl.lcg_m <= x1:
+        probs.append(f"{src}: lcg_m = {fl.lcg_m:g}: must lie on the hull, {x0:.3f} .. "
+                     f"{x1:.3f} m from the stem")
+    if probs:
+        raise UserError(*probs)
+
+
+def _check_plane(off: OffsetsFile, sh: StrippedHull, plane: Plane, what: str,
+                 value: float, unit: str) -> None:
+    """The solved waterline must float the hull below its sheer."""
+    from forces.errors import UserError
+
+    ok = np.isfinite([plane.c0, plane.tau]).all()
+    zmin = np.where(np.isfinite(sh.full.zmin), sh.full.zmin, np.inf)
+    if ok:
+        c = plane.c(sh.x)
+        if np.all(c <= zmin + 1e-6):
+            allowed = "the hull does not reach the water"
+        elif np.any(c > sh.sheer_z + 1e-6):
+            allowed = "the water would be above the sheer"
+        else:
+            return
+    else:
+        allowed = "no waterline found"
+    lvl = Plane(c0=float(np.min(sh.sheer_z)))
+    try:
+        vmax = RHO_WATER * upright(sh, lvl, wetted=False).volume_total_m3
+        allowed += f" (level to the lowest sheer point the hull displaces about {vmax:.0f} kg)"
+    except Exception:  # the figure is a hint only
+        pass
+    raise UserError(f"{off.source}: {what} = {value:g}{unit}: {allowed}")
+
+
 def process(off: OffsetsFile, flotation: Flotation | None = None, *,
             vcg_m: float | None = None, vcg_in: str = "sailing",
             sails: SailsInput | None = None, centreboard: tuple[float, float] | None = None,
@@ -212,6 +269,7 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
     fl = flotation or Flotation()
     notes: list[str] = []
     sh = strip(off)
+    _check_flotation(off, sh, fl, vcg_m)
     notes += list(sh.notes)
     weights: list[Weight] = []
     if fl.freeboard_fwd_m is not None or fl.freeboard_aft_m is not None:
@@ -230,6 +288,7 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
                          "used")
         meas_plane = plane_from_freeboards(sh, xf, xa, fl.freeboard_fwd_m, fl.freeboard_aft_m,
                                            cf, ca)
+        _check_plane(off, sh, meas_plane, "freeboard_fwd_m", fl.freeboard_fwd_m, " m")
         meas = _trim(sh, meas_plane, None)
         lsm0 = _lsm0_fixed_point(sh, meas_plane, meas.hydro.lwl_m)
         lcb = meas.hydro.lcb_m
@@ -256,10 +315,13 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
                          lcg_m=lcb, vcg_m=zg_meas)
     else:
         if fl.displacement_kg is not None:
-            sail_plane = plane_at_volume(sh, fl.displacement_kg / RHO_WATER, fl.lcg_m, None)
+            with np.errstate(all="ignore"):
+                sail_plane = plane_at_volume(sh, fl.displacement_kg / RHO_WATER, fl.lcg_m, None)
+            _check_plane(off, sh, sail_plane, "displacement_kg", fl.displacement_kg, " kg")
         else:
             z = fl.waterline_z_m if fl.waterline_z_m is not None else 0.0
             sail_plane = Plane(c0=z)
+            _check_plane(off, sh, sail_plane, "waterline_z_m", z, " m")
         sail0 = _trim(sh, sail_plane, None)
         dsail = sail0.displacement_kg
         xg = sail0.hydro.lcb_m if fl.lcg_m is None else fl.lcg_m
@@ -280,8 +342,17 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
             if sails is not None:
                 weights += sail_weights(sails, lsm0, lcb, None, sail0.hydro.tmax_m)
             dmeas = dsail - sum(w.kg for w in weights)
+            if not dmeas > 0.05 * dsail:
+                from forces.errors import UserError
+
+                raise UserError(f"{off.source}: displacement_kg = {dsail:g}: less than the ORC "
+                                "measurement-trim weights it must carry ("
+                                + ", ".join(f"{w.name} {w.kg:.4g} kg" for w in weights)
+                                + "; ORC 4.2.2)")
             xgm = (dsail * xg - sum(w.kg * w.x_m for w in weights)) / dmeas
-            meas_plane = plane_at_volume(sh, dmeas / RHO_WATER, xgm, None)
+            with np.errstate(all="ignore"):
+                meas_plane = plane_at_volume(sh, dmeas / RHO_WATER, xgm, None)
+            _check_plane(off, sh, meas_plane, "displacement_kg", dsail, " kg")
             new = _lsm0_fixed_point(sh, meas_plane, lsm0)
             if abs(new - lsm0) < 1e-6 * lsm0:
                 lsm0 = new

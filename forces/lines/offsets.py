@@ -182,6 +182,10 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
                      line4, 1, MAX_STATIONS)
     stations: list[Station] = []
     x_prev = -np.inf
+    # plausibility bound on every coordinate: a hull point lies within LOA of the file's axes
+    loa_hdr = v4[1] * unit
+    lim = loa_hdr if loa_hdr > 0 else 100.0
+    lim_txt = f"LOA = {loa_hdr:.3f} m (header line 4)" if loa_hdr > 0 else "100 m"
     for k in range(nst):
         what = (f"station {k + 1} of {nst}: header 'X, NPT, SID, SCD[, sta#]' "
                 "(4 or 5 numbers)")
@@ -192,6 +196,8 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
         if x < x_prev - 1e-9:
             raise r.fail(ls, f"station {k + 1}: X not less than the previous station's "
                          f"({x_prev / unit:g}); stations run from bow to stern", lines_)
+        if x > 2.0 * lim:
+            raise r.fail(ls, f"station {k + 1}: X at most twice {lim_txt}", lines_)
         x_prev = x
         npt = _int_field(r, ls, vs[1], f"station {k + 1}: NPT an integer 1..{MAX_POINTS}",
                          lines_, 1, MAX_POINTS)
@@ -208,6 +214,8 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
             lp, linep, vp = r.numbers(wp, 2, 3)
             z[j] = vp[0] * unit
             y[j] = vp[1] * unit
+            if abs(z[j]) > lim or abs(y[j]) > lim:
+                raise r.fail(lp, f"{wp} with |Z| and |Y| at most {lim_txt}", linep)
             if len(vp) == 3:
                 c[j] = _int_field(r, lp, vp[2], f"{wp}: PTC (point code) an integer 0..16",
                                   linep, 0, 16)
@@ -250,7 +258,9 @@ def read_offsets(path: str | Path) -> OffsetsFile:
         text = p.read_text(encoding="latin-1")
     except FileNotFoundError:
         raise UserError(f"{p}: no such offsets file") from None
-    except (IsADirectoryError, PermissionError) as exc:
+    except IsADirectoryError:
+        raise UserError(f"{p}: is a folder; give an offsets file (.off)") from None
+    except PermissionError as exc:
         raise UserError(f"{p}: cannot read the offsets file ({exc.__class__.__name__})") from None
     return parse_offsets(text, str(p))
 

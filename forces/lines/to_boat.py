@@ -66,8 +66,30 @@ def sails_input(boat: Boat) -> SailsInput | None:
                       hbi_m=r.hbi_m)
 
 
+_BOAT_FIELDS = {"displacement_kg": "mass.mass_kg", "lcg_m": "mass.lcg_m",
+                "vcg_m": "stability.vcg_m", "freeboard_fwd_m": "hull.measured_freeboard_fwd_m",
+                "freeboard_aft_m": "hull.measured_freeboard_aft_m",
+                "waterline_z_m": "hull.offsets_file (its z = 0 plane)"}
+
+
 @lru_cache(maxsize=16)
 def _cached(boat: Boat, path: str, mtime: float, with_gz: bool) -> LppResult:
+    try:
+        return _process_boat(boat, path, mtime, with_gz)
+    except UserError as err:  # name the boat file's field behind a flotation problem
+        off_name = str(path)
+        lines = []
+        for msg in err.problems:
+            for what, field in _BOAT_FIELDS.items():
+                head = f"{off_name}: {what} = "
+                if msg.startswith(head):
+                    msg = f"{boat.source_file}: {field} = {msg[len(head):]} (hull {off_name})"
+                    break
+            lines.append(msg)
+        raise UserError(*lines) from None
+
+
+def _process_boat(boat: Boat, path: str, mtime: float, with_gz: bool) -> LppResult:
     del mtime
     off = read_offsets(path)
     h = boat.hull
@@ -84,6 +106,11 @@ def _cached(boat: Boat, path: str, mtime: float, with_gz: bool) -> LppResult:
         fl = Flotation(displacement_kg=boat.mass.mass_kg)
         if boat.mass.lcg_m is not None:
             first = process(off, fl, sails=sails, with_gz=False)
+            x_fp = first.sailing.hydro.x_fwd_m
+            lo, hi = -x_fp, float(first.stripped.x.max()) - x_fp
+            if not lo <= boat.mass.lcg_m <= hi:
+                raise UserError(f"{boat.source_file}: mass.lcg_m = {boat.mass.lcg_m:g}: must lie "
+                                f"on the hull, {lo:.3f} .. {hi:.3f} m aft of FP (hull {path})")
             fl = Flotation(displacement_kg=boat.mass.mass_kg,
                            lcg_m=boat.mass.lcg_m + first.sailing.hydro.x_fwd_m)
         res = process(off, fl, sails=sails, vcg_m=vcg, vcg_in="sailing", with_gz=with_gz)

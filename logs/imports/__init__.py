@@ -40,6 +40,8 @@ def detect_format(path: str | Path) -> str:
         return "gpx"
     if ext in (".csv", ".tsv"):
         return "csv"
+    if ext == ".nmea":
+        return "nmea"
     try:
         with open(p, "rb") as fh:
             head = fh.read(4096)
@@ -66,6 +68,8 @@ def import_log(
 ) -> tuple[Track, ImportReport]:
     """Import one boat's log. ``fmt`` one of FORMATS or None (detect)."""
     p = Path(path)
+    if p.is_dir():
+        raise ImportSetupError(f"{p}: is a folder; give a log file (.nmea, .csv, .gpx, .mcap)")
     if not p.is_file():
         raise ImportSetupError(f"{p}: no such file")
     fmt = fmt or detect_format(p)

@@ -149,9 +149,11 @@ def parse_mapping(text: str, source: str) -> CsvMapping:
 def load_mapping(path: str | Path) -> CsvMapping:
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ImportSetupError(f"{p}: cannot read the mapping file: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ImportSetupError(f"{p}: not a text file; a CSV mapping is UTF-8 TOML") from None
     return parse_mapping(text, str(p))
 
 

@@ -36,15 +36,24 @@ def _time(text: str) -> float:
 def read_gpx(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
     path = Path(path)
     rep = ImportReport(source=str(path), format="gpx")
-    try:
-        root = ET.parse(path).getroot()
+    pts: list[ET.Element] = []
+    others: list[ET.Element] = []
+    try:  # incremental: a file cut short (a watch that died) keeps its complete points
+        for _ev, el in ET.iterparse(path, events=("end",)):
+            tag = _local(el.tag)
+            if tag == "trkpt":
+                pts.append(el)
+            elif tag in ("rtept", "wpt"):
+                others.append(el)
     except ET.ParseError as exc:
-        rep.skipped["file is not well-formed XML"] += 1
-        rep.warnings.append(f"XML error: {exc}")
-        return build_track([], {}, rep, name=name or path.stem), rep
-    pts = [e for e in root.iter() if _local(e.tag) == "trkpt"]
+        if not pts and not others:
+            rep.skipped["file is not well-formed XML"] += 1
+            rep.warnings.append(f"XML error: {exc}")
+            return build_track([], {}, rep, name=name or path.stem), rep
+        rep.warnings.append(f"XML error: {exc}: the file is cut short or damaged there; the "
+                            f"{len(pts) or len(others)} points before it were read")
     if not pts:
-        pts = [e for e in root.iter() if _local(e.tag) in ("rtept", "wpt")]
+        pts = others
     times: list[float] = []
     lat: list[float] = []
     lon: list[float] = []

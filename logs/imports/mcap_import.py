@@ -108,7 +108,8 @@ def read_mcap_all(path: str | Path) -> tuple[dict[str, Track], ImportReport]:
     try:
         run = read_run(path)
     except ValueError as exc:  # LogFormatError is a ValueError
-        raise ImportSetupError(f"{path}: {exc}") from None
+        msg = str(exc)
+        raise ImportSetupError(msg if msg.startswith(f"{path}:") else f"{path}: {msg}") from None
     if not getattr(run, "complete", True):
         rep.warnings.append("truncated MCAP: only its complete chunks were read")
     epoch = float(getattr(run, "start_epoch_ns", 0)) / 1e9

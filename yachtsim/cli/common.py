@@ -21,7 +21,8 @@ def float_list(text: str) -> list[float]:
     try:
         values = [float(x) for x in text.replace(",", " ").split()]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected numbers separated by commas, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected numbers separated by commas, got {text!r}") from None
     if not values:
         raise argparse.ArgumentTypeError("expected at least one number")
     return values
@@ -59,6 +60,8 @@ def to_json_text(obj: Any) -> str:
 def check_output_path(path: str | os.PathLike[str], force: bool) -> Path:
     """Refuse to overwrite an existing file unless ``force``; the parent must exist."""
     p = Path(path)
+    if p.is_dir():
+        raise UserError(f"{p}: is a folder; give a file name for the output")
     if p.exists() and not force:
         raise UserError(f"{p}: already exists; pass --force to overwrite it")
     if not p.parent.exists():

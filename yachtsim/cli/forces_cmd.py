@@ -78,6 +78,9 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
                               ("--crew", args.crew, -1.0, 1.0)):
         if not lo <= val <= hi or not math.isfinite(val):
             raise UserError(f"{name} = {val}: allowed {lo} .. {hi}")
+    if args.leeway_deg is not None and not (math.isfinite(args.leeway_deg)
+                                            and abs(args.leeway_deg) <= 90.0):
+        raise UserError(f"--leeway-deg = {args.leeway_deg}: allowed -90.0 .. 90.0")
     boat = load_boat(args.boat)
     hyd = build_hydro(boat, rr_method=args.rr)
     vs = args.speed_kn * KNOT
@@ -117,9 +120,11 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     comps = {k: float(v) for k, v in h.components.items()}
     rm_comps = {k: float(v) for k, v in rm.components().items()}
     lee = float(h.leeway_rad) if args.leeway_deg is None else abs(args.leeway_deg) * DEG
-    # body model on starboard tack (heel to port, sliding to port), rudder 0
-    nu = np.array([vs * math.cos(lee), -vs * math.sin(lee), 0.0, 0.0, 0.0, 0.0])
-    F, M, parts = hydro_forces_body(hyd, nu, np.array([-heel, 0.0, 0.0]), 0.0)
+    # body model on the tack of --twa-deg (starboard: heel to port, sliding to port), rudder 0
+    side = -1.0 if args.twa_deg < 0 else 1.0
+    tack = "port" if side < 0 else "starboard"
+    nu = np.array([vs * math.cos(lee), -side * vs * math.sin(lee), 0.0, 0.0, 0.0, 0.0])
+    F, M, parts = hydro_forces_body(hyd, nu, np.array([-side * heel, 0.0, 0.0]), 0.0)
     out.update({
         "drive_N": drive, "drag_N": drag, "heeling_force_N": fha,
         "heeling_moment_Nm": hm_total, "heeling_moment_aero_Nm": hma,
@@ -142,10 +147,16 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
                        "lift_hull_keel_N": float(parts["lift_hull_keel_N"]),
                        "resistance_N": float(parts["resistance_N"]),
                        "induced_N": float(parts["induced_N"]),
-                       "frame": "body axes about LCB at the waterline, starboard tack, rudder 0"},
+                       "frame": f"body axes about LCB at the waterline, {tack} tack, "
+                                "rudder 0"},
     })
-    if aero_note:
-        out["notes"] = [aero_note]
+    notes = [aero_note] if aero_note else []
+    if fha > 0 and vs < 1.0 * KNOT:
+        notes.append("speed below 1 kn with a heeling force: the ORC leeway model is singular "
+                     "as V -> 0 (induced drag ~ FHA^2 / V^2, ORC eq. 6.33; leeway capped at "
+                     "90 deg): the drag and residuals are not meaningful")
+    if notes:
+        out["notes"] = notes
     return out
 
 
@@ -187,7 +198,8 @@ def run(args: argparse.Namespace) -> int:
     b = out["body_model"]
     print(f"  body model at leeway {b['leeway_deg']:.2f} deg: F = "
           + ", ".join(f"{x:.0f}" for x in b["F_N"]) + " N, M = "
-          + ", ".join(f"{x:.0f}" for x in b["M_Nm"]) + f" N m, CLR {b['clr_x_m']:.2f} m aft FP")
+          + ", ".join(f"{x:.0f}" for x in b["M_Nm"]) + f" N m, CLR {b['clr_x_m']:.2f} m aft FP"
+          + f" ({b['frame']})")
     for n in out.get("notes", []) + hy["notes"] + hy["dsyhs_validity"]:
         print(f"  note: {n}")
     return 0

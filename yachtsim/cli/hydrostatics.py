@@ -60,6 +60,8 @@ def _generate(args: argparse.Namespace) -> int:
     from forces.lines.parametric import parametric_offsets
 
     boat = load_boat(args.generate)
+    if not str(args.output).lower().endswith(".off"):
+        raise UserError(f"--output = {args.output}: the offsets file must end in .off")
     out = check_output_path(args.output, args.force)
     off, _hull, notes = parametric_offsets(boat, args.density)
     write_text_atomic(out, format_offsets(off))
@@ -73,6 +75,9 @@ def run(args: argparse.Namespace) -> int:
     from forces.errors import UserError
 
     if args.generate:
+        if args.file:
+            raise UserError(f"{args.file}: give an offsets file or --generate BOAT.toml, "
+                            "not both")
         return _generate(args)
     if not args.file:
         raise UserError("hydrostatics: give an offsets file FILE.off (or --generate BOAT.toml)")

@@ -81,7 +81,7 @@ def _floats(text: str, n: int, opt: str) -> list[float]:
         v = [float(x) for x in text.replace(" ", "").split(",")]
     except ValueError:
         v = []
-    if len(v) != n:
+    if len(v) != n or not all(math.isfinite(x) for x in v):
         raise UserError(f"{opt} = {text}: expected {n} numbers separated by commas")
     return v
 
@@ -122,14 +122,22 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import check_output_path, print_json, write_atomic
 
     outs = [o for o in (args.output, args.rerun) if o]
+    logs_in = [p for p in (args.log, getattr(args, "opponent", None)) if p]
     for o in outs:
+        if any(Path(o).resolve() == Path(p).resolve() for p in logs_in):
+            raise UserError(f"{o}: the same file as an input log; give another output name")
         check_output_path(o, args.force)
+    if args.output and args.rerun and Path(args.output).resolve() == Path(args.rerun).resolve():
+        raise UserError(f"{args.output}: -o and --rerun name the same file")
     if args.output and not args.output.endswith(".mcap"):
         raise UserError(f"-o {args.output}: the run log must end in .mcap")
     if args.rerun and not args.rerun.endswith(".rrd"):
         raise UserError(f"--rerun {args.rerun}: the recording must end in .rrd")
     if args.duration <= 0 or not math.isfinite(args.duration):
         raise UserError(f"--duration = {args.duration}: must be > 0")
+    if args.course is not None and not (math.isfinite(args.course)
+                                        and -360.0 <= args.course <= 360.0):
+        raise UserError(f"--course = {args.course}: allowed -360 .. 360 deg (true)")
     if not 0.001 <= args.dt <= 0.5:
         raise UserError(f"--dt = {args.dt}: allowed 0.001 to 0.5 s")
     errs = SensorErrors(awa_deg=args.awa_error_deg, aws_kn=args.aws_error_kn,
@@ -177,15 +185,31 @@ def run(args: argparse.Namespace) -> int:
             opp_est = with_constant_wind(opp_est, *wind_given)
         od = recorded_run_track(opp, opp_est)
         shift = opp.epoch_s - track.epoch_s  # same UTC timeline as the main log
+        opp_warning = None
+        if opp.t_s[-1] + shift < track.t_s[0] or opp.t_s[0] + shift > track.t_s[-1]:
+            from datetime import UTC, datetime
+
+            def _span(tr) -> str:
+                a = datetime.fromtimestamp(tr.epoch_s + tr.t_s[0], UTC)
+                b = datetime.fromtimestamp(tr.epoch_s + tr.t_s[-1], UTC)
+                return f"{a:%Y-%m-%dT%H:%M:%SZ} to {b:%Y-%m-%dT%H:%M:%SZ}"
+
+            opp_warning = (f"--opponent {args.opponent}: {_span(opp)} does not overlap the "
+                           f"log ({_span(track)}): the two boats are never on the water "
+                           "together (the logs share one UTC timeline)")
         od["t_s"] = od["t_s"] + shift
         tracks["opponent"] = od
         result["opponent"] = {"log": args.opponent, "samples": opp_rep.samples,
                               "skipped": dict(opp_rep.skipped), "time_offset_s": shift}
+        if opp_warning:
+            result["opponent"]["warning"] = opp_warning
 
     boat_path = Path(args.boat) if args.boat else _default_boat()
     if args.branch_at is not None:
         from forces.boat import load_boat
 
+        if boat_path.is_dir():
+            raise UserError(f"--boat {boat_path}: is a folder; give a boat file (.toml)")
         if not boat_path.is_file():
             raise UserError(f"--boat {boat_path}: no such file")
         boat = load_boat(boat_path)
@@ -195,6 +219,10 @@ def run(args: argparse.Namespace) -> int:
             line = None
             if args.start_line:
                 line = tuple(_floats(args.start_line, 4, "--start-line"))
+                if any(abs(la) > 90 for la in line[0::2]) or any(abs(lo) > 180
+                                                                  for lo in line[1::2]):
+                    raise UserError(f"--start-line = {args.start_line}: latitudes -90 .. 90 and "
+                                    "longitudes -180 .. 180 deg (LAT1,LON1,LAT2,LON2)")
             if (line is None) != (gun is None):
                 raise UserError("--start-line and --gun go together")
             res = branch(track, est, boat, t0, args.whatif, duration_s=args.duration,
@@ -203,6 +231,16 @@ def run(args: argparse.Namespace) -> int:
         except ReplayError as exc:
             raise UserError(str(exc)) from None
         tracks["simulated"] = res.track
+        ts = np.asarray(track.t_s, float)
+        dur = float(res.comparison.get("duration_s", args.duration))
+        k0 = max(int(np.searchsorted(ts, res.t0_s, side="right")) - 1, 0)
+        k1 = min(int(np.searchsorted(ts, res.t0_s + dur, side="left")) + 1, ts.size)
+        if k1 - k0 >= 2:
+            worst = float(np.diff(ts[k0:k1]).max())
+            thr = max(10.0, 5.0 * float(np.median(np.diff(ts)))) if ts.size > 2 else 10.0
+            if worst > thr:
+                res.notes.append(f"the log has a {worst:.0f} s gap inside the branch window: "
+                                 "the recorded boat is interpolated across it")
         result["branch"] = {
             "t_s": res.t0_s, "whatif": res.whatif, "boat": str(boat_path),
             "initial": _edge_units(res.initial), "notes": res.notes, **res.comparison,
@@ -299,17 +337,28 @@ def _print_text(r: dict[str, Any]) -> None:
           f"{sum(m['kind'] == 'gybe' for m in e['manoeuvres'])} gybes, {len(e['legs'])} legs")
     for w in e["warnings"]:
         print(f"warning: {w}")
+    o = r.get("opponent")
+    if o:
+        print(f"opponent {o['log']}: {o['samples']} samples, {o['time_offset_s']:+.0f} s "
+              "from the log's start")
+        if o.get("warning"):
+            print(f"warning: {o['warning']}")
     b = r.get("branch")
     if b:
         print(f"branch at {b['t_s']:.1f} s, {b['whatif']}: {b['distance_gained_m']:+.1f} m "
               f"({b['distance_gained_boat_lengths']:+.2f} boat lengths) {b['along']} after "
               f"{b['duration_s']:.0f} s")
+        for n in b.get("notes", []):
+            print(f"  note: {n}")
         if "course_gained_m" in b:
             print(f"  along {b['course_deg']:.0f} deg: {b['course_gained_m']:+.1f} m")
         if "start" in b:
             s = b["start"]
-            print(f"  at the gun: recorded {s['recorded_to_line_m']} m, simulated "
-                  f"{s['simulated_to_line_m']} m behind the line")
+            def _m(v: Any) -> str:
+                return "n/a" if v is None else f"{v:.1f}"
+
+            print(f"  at the gun: recorded {_m(s['recorded_to_line_m'])} m, simulated "
+                  f"{_m(s['simulated_to_line_m'])} m behind the line")
     for k in ("output", "rerun"):
         if k in r:
             print(f"wrote {r[k]}")

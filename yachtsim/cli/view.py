@@ -48,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import check_output_path, print_json, write_atomic
 
     src = Path(args.file)
+    if src.is_dir():
+        raise UserError(f"{src}: is a folder; give a run log (.mcap) or a polar (.json)")
     if not src.is_file():
         raise UserError(f"{src}: no such file")
     from logs import rerun_view as rv
@@ -56,8 +58,15 @@ def run(args: argparse.Namespace) -> int:
     out: Path | None = None
     display = rv.has_display()
     if args.rerun:
+        if not str(args.rerun).lower().endswith(".rrd"):
+            raise UserError(f"--rerun = {args.rerun}: the recording must end in .rrd")
+        if Path(args.rerun).resolve() == src.resolve():
+            raise UserError(f"--rerun = {args.rerun}: the same file as the input; "
+                            "give another name")
         out = check_output_path(args.rerun, args.force)
     elif not display:  # nowhere to show it: the .rrd goes next to the input
+        if src.with_suffix(".rrd").resolve() == src.resolve():
+            raise UserError(f"{src}: the recording would replace the input; give --rerun OUT.rrd")
         out = check_output_path(src.with_suffix(".rrd"), args.force)
     spawn = bool(display and (args.spawn or out is None))
 
@@ -115,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
                 rv.close_recording(rec, timeout_s=5.0)
         else:
             rv.close_recording(rec)
-            if out is None:  # the viewer did not start: keep the result in a file
+            if out is None and src.with_suffix(".rrd").resolve() != src.resolve():
+                # the viewer did not start: keep the result in a file
                 out = check_output_path(src.with_suffix(".rrd"), args.force)
                 write_atomic(out, write)
                 summary["rrd"] = str(out)
