@@ -124,7 +124,7 @@ def hull_parameters(boat: Boat) -> HullParameters:
     h = boat.hull
     if h.offsets_file is not None:
         return _from_offsets(boat)
-    return _from_main_dimensions(boat)
+    return main_dimension_parameters(boat)
 
 
 def _from_offsets(boat: Boat) -> HullParameters:
@@ -139,7 +139,8 @@ def _from_offsets(boat: Boat) -> HullParameters:
     return hull_parameters_from_offsets(boat, path)
 
 
-def _from_main_dimensions(boat: Boat) -> HullParameters:
+def main_dimension_parameters(boat: Boat) -> HullParameters:
+    """Hull parameters from the main dimensions (form b; LPP values given in the file win)."""
     h = boat.hull
     notes: list[str] = []
     lwl = h.lwl_m if h.lwl_m is not None else h.lsm1_m

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from forces.boat import model
-from forces.errors import UserError
+from forces.errors import UserError, read_user_text
 
 _HINTS: dict[type, dict[str, Any]] = {}
 
@@ -191,16 +191,7 @@ def boat_from_dict(data: dict[str, Any], source: str = "<boat>") -> model.Boat:
 def load_boat(path: str | Path) -> model.Boat:
     """Read a boat TOML file. Errors: :class:`UserError`, one line per problem."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise UserError(f"{p}: no such boat file") from None
-    except IsADirectoryError:
-        raise UserError(f"{p}: is a folder; give a boat file (.toml)") from None
-    except UnicodeDecodeError:
-        raise UserError(f"{p}: not a text file; a boat file is UTF-8 TOML") from None
-    except PermissionError as exc:
-        raise UserError(f"{p}: cannot read the boat file ({exc.__class__.__name__})") from None
+    text = read_user_text(p, "boat file", ".toml", content="UTF-8 TOML")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

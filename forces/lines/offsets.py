@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from forces.errors import UserError
+from forces.errors import UserError, read_user_text
 
 MM = 1e-3
 FT100 = 0.3048 / 100.0
@@ -254,14 +254,7 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
 def read_offsets(path: str | Path) -> OffsetsFile:
     """Read an offsets file; errors name the file and line."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="latin-1")
-    except FileNotFoundError:
-        raise UserError(f"{p}: no such offsets file") from None
-    except IsADirectoryError:
-        raise UserError(f"{p}: is a folder; give an offsets file (.off)") from None
-    except PermissionError as exc:
-        raise UserError(f"{p}: cannot read the offsets file ({exc.__class__.__name__})") from None
+    text = read_user_text(p, "offsets file", ".off", encoding="latin-1")
     return parse_offsets(text, str(p))
 
 

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from forces.boat.model import Boat, Foil, Keel
-from forces.constants import RHO_WATER
 from forces.lines.offsets import OffsetsFile, Station
 
 _GZ, _GWZ = np.polynomial.legendre.leggauss(24)
@@ -241,30 +240,13 @@ def _fit(h0: ParametricHull, bwl: float, amax: float, vol: float, lcb_file: floa
 
 def hull_from_boat(boat: Boat) -> tuple[ParametricHull, list[str]]:
     """The parametric hull fitted to a boat's main dimensions (see the module docstring)."""
+    from forces.boat.derive import main_dimension_parameters
+
     h = boat.hull
-    notes: list[str] = []
-    lwl = h.lwl_m if h.lwl_m is not None else (h.lsm1_m or 10.0)
-    loa = h.loa_m if h.loa_m is not None else 1.08 * lwl
-    bwl = h.bwl_m if h.bwl_m is not None else (h.b_eff_m or lwl / 3.5)
-    bmax = h.beam_max_m if h.beam_max_m is not None else 1.2 * bwl
-    tc = h.tc_m if h.tc_m is not None else 0.7 * (h.t_eff_m or bwl / 8.0)
-    if h.volume_m3 is not None:
-        vol = h.volume_m3
-    elif boat.mass.mass_kg is not None:
-        vol = 0.95 * boat.mass.mass_kg / RHO_WATER
-        notes.append("canoe volume taken as 95 % of mass / rho")
-    else:
-        vol = 0.45 * lwl * bwl * tc
-    if h.amax_m2 is not None:
-        amax = h.amax_m2
-    elif h.ams1_m2 is not None:
-        amax = h.ams1_m2
-    elif h.cm is not None:
-        amax = h.cm * bwl * tc
-    elif h.cp is not None:
-        amax = vol / (h.cp * lwl)
-    else:
-        amax = 0.75 * bwl * tc
+    dims = main_dimension_parameters(boat)  # the same completed dimensions the models use
+    notes = list(dims.notes)
+    lwl, loa, bwl, bmax, tc = dims.lwl_m, dims.loa_m, dims.bwl_m, dims.beam_max_m, dims.tc_m
+    vol, amax = dims.volume_m3, dims.amax_m2
     d_tr = h.transom_depth_m
     over = max(loa - lwl, 0.0)
     if d_tr > 0:
@@ -273,7 +255,7 @@ def hull_from_boat(boat: Boat) -> tuple[ParametricHull, list[str]]:
     else:
         x_fp = 0.6 * over
         x_ap = x_fp + lwl
-    lcb = (h.lcb_m if h.lcb_m is not None else 0.53 * lwl) + x_fp
+    lcb = dims.lcb_m + x_fp
     r_t = 0.72
     if h.transom_beam_m > 0 and d_tr > 0:
         r_t = 0.9
