@@ -1,0 +1,89 @@
+"""Damping D(nu_r) nu_r that the quasi-steady force models do not give.
+
+The lifting surfaces' rotation terms (keel, rudder and sails feel the local inflow including
+``p`` and ``r``) come from the aero and hydro force models themselves. Added here:
+
+* **Quadratic roll and yaw damping** (cross-flow drag of the rotating keel, rudder and hull):
+  ``K = -K_pp p |p|``, ``N = -N_rr r |r|`` with
+  ``K_pp = 1/2 rho C_D sum_fins int c(z) |z|^3 dz`` (levers from the CG) and
+  ``N_rr = 1/2 rho C_D (int_hull t(x) |x|^3 dx + sum_fins int c |x|^3 ds)``, ``C_D = 1.0``
+  (cross-flow drag of a flat plate of finite span, Hoerner 1965 ch. 3 gives 1.1-1.2 for
+  plates, less for rounded hull sections). Overridable: ``dynamics.roll_damping_quadratic``,
+  ``dynamics.yaw_damping_quadratic`` (kg m^2).
+* **Linear heave, pitch and roll damping** (heave on the earth-vertical velocity, see
+  :func:`damping_tau`) as fractions of critical damping
+  ``c = 2 zeta sqrt(k m)`` (wave radiation and viscous hull damping, not in the quasi-steady
+  model): heave and pitch ``zeta = 0.3`` (the range of radiation damping of yacht hulls near
+  resonance), roll ``zeta = 0.02`` (hull friction only; foil lift gives the rest at speed).
+* No extra surge or sway damping: the hydro model's resistance and its full-range lift and
+  cross-flow drag act at every speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from forces.boat import Boat, HullParameters
+from forces.constants import RHO_WATER
+from sim.geometry import fins, hull_sections, to_body
+from sim.mass import MassModel
+from sim.restoring import Restoring
+
+
+@dataclass(frozen=True)
+class Damping:
+    linear: NDArray  # (6,) linear coefficients
+    k_pp: float
+    n_rr: float
+    zeta: tuple[float, float, float]  # heave, pitch, roll fraction of critical
+
+
+def build_damping(boat: Boat, hp: HullParameters, mm: MassModel, rs: Restoring,
+                  zeta_heave: float = 0.3, zeta_pitch: float = 0.3, zeta_roll: float = 0.02,
+                  cd: float = 1.0) -> Damping:
+    fin_list, _ = fins(boat, hp)
+    k_pp = 0.0
+    n_rr = 0.0
+    for f in fin_list:
+        xb, zb = to_body(f.x_qc_m + 0.25 * f.chord_m, f.z_m, mm.x_cg_m, mm.z_cg_m)
+        k_pp += 0.5 * RHO_WATER * cd * float(np.sum(f.chord_m * np.abs(zb) ** 3) * f.ds_m) * f.count
+        n_rr += 0.5 * RHO_WATER * cd * float(np.sum(f.chord_m * f.ds_m * np.abs(xb) ** 3)) * f.count
+    sec = hull_sections(hp)
+    xh, _ = to_body(sec.x_m, 0.0, mm.x_cg_m, mm.z_cg_m)
+    n_rr += 0.5 * RHO_WATER * cd * float(np.sum(sec.draft_m * np.abs(xh) ** 3) * sec.dx_m)
+    d = boat.dynamics
+    if d.roll_damping_quadratic is not None:
+        k_pp = d.roll_damping_quadratic
+    if d.yaw_damping_quadratic is not None:
+        n_rr = d.yaw_damping_quadratic
+    m = mm.m_total
+    lin = np.zeros(6)
+    lin[2] = 2.0 * zeta_heave * np.sqrt(rs.k_heave_N_m * m[2, 2])
+    lin[4] = 2.0 * zeta_pitch * np.sqrt(rs.k_pitch_Nm * m[4, 4])
+    lin[3] = 2.0 * zeta_roll * np.sqrt(rs.weight_N * max(rs.gm_m, 1e-3) * m[3, 3])
+    return Damping(linear=lin, k_pp=k_pp, n_rr=n_rr, zeta=(zeta_heave, zeta_pitch, zeta_roll))
+
+
+def damping_tau(dp: Damping, nu_r: NDArray, eta: NDArray) -> NDArray:
+    """``-D(nu_r) nu_r`` (right-hand side), shape (..., 6).
+
+    The heave (wave-radiation) damping acts on the earth-vertical velocity of the hull
+    relative to the water surface, ``down_dot = -s_theta u + c_theta s_phi v + c_theta c_phi w``,
+    as an earth-vertical force turned into body axes: a heeled boat sliding sideways in steady
+    sailing has a body-z velocity but no vertical motion, and is not damped."""
+    out = -dp.linear * nu_r
+    phi, theta = eta[..., 3], eta[..., 4]
+    cf, sf, ct, st_ = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    vz = -st_ * nu_r[..., 0] + ct * sf * nu_r[..., 1] + ct * cf * nu_r[..., 2]
+    fz = -dp.linear[2] * vz
+    out[..., 0] += -st_ * fz
+    out[..., 1] += ct * sf * fz
+    out[..., 2] = ct * cf * fz
+    p = nu_r[..., 3]
+    r = nu_r[..., 5]
+    out[..., 3] -= dp.k_pp * p * np.abs(p)
+    out[..., 5] -= dp.n_rr * r * np.abs(r)
+    return out

@@ -1,0 +1,190 @@
+"""Manoeuvre programs: timed events that change the controller's targets, batched.
+
+Each event fires once per ensemble member when the sim time reaches that member's event time
+(``t_s`` plus an optional per-member offset). Event types (scenario ``[[manoeuvres]]``):
+
+(table in ``docs/sim.md``)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from forces.constants import DEG
+
+EVENT_FIELDS: dict[str, set[str]] = {
+    "tack": {"twa_deg", "turn_rate_deg_s"},
+    "gybe": {"twa_deg", "turn_rate_deg_s"},
+    "bear_away": {"twa_deg", "turn_rate_deg_s"},
+    "luff_up": {"twa_deg", "turn_rate_deg_s"},
+    "course": {"twa_deg", "turn_rate_deg_s"},
+    "heading": {"heading_deg", "turn_rate_deg_s"},
+    "head_to_wind": {"release_awa_deg", "turn_rate_deg_s"},
+    "release_sheets": set(),
+    "trim_sheets": set(),
+    "rudder": {"rudder_deg"},
+    "rudder_table": {"table"},
+    "zigzag": {"rudder_deg", "twa_low_deg", "twa_high_deg", "cycles"},
+    "autopilot": {"twa_deg", "heading_deg", "turn_rate_deg_s"},
+    "tab": {"tab_deg"},
+    "cant": {"cant_deg"},
+    "trim": {"flat", "reef", "crew", "auto"},
+    "sails": {"sail_set"},
+}
+
+# controller modes per member
+AP, FIXED, TABLE, ZIGZAG = 0, 1, 2, 3
+
+
+@dataclass
+class Event:
+    type: str
+    t_s: NDArray  # (n,) per-member trigger time
+    params: dict[str, Any] = field(default_factory=dict)
+    fired: NDArray | None = None
+
+
+@dataclass
+class ControlState:
+    """Per-member controller state kept by the simulation (mutable)."""
+
+    n: int
+    mode: NDArray  # AP / FIXED / TABLE / ZIGZAG
+    rudder_fixed: NDArray
+    table_t0: NDArray
+    table: NDArray | None  # (k, 2) rad
+    zz_sign: NDArray  # +1 rounding up, -1 bearing away
+    zz_center: NDArray  # rudder angle at the start of the zig-zag (the steady helm)
+    zz_count: NDArray
+    zz: dict[str, float]
+    release_awa: NDArray  # NaN: no pending head-to-wind release
+    auto_trim: NDArray  # bool
+    cmd: dict[str, NDArray]
+
+
+def new_control_state(n: int, cmd: dict[str, NDArray], auto_trim: bool) -> ControlState:
+    return ControlState(n=n, mode=np.full(n, AP), rudder_fixed=np.zeros(n),
+                        table_t0=np.zeros(n), table=None, zz_sign=np.ones(n),
+                        zz_center=np.zeros(n),
+                        zz_count=np.zeros(n, dtype=int),
+                        zz={"rudder": 5 * DEG, "low": 40 * DEG, "high": 50 * DEG, "cycles": 5},
+                        release_awa=np.full(n, np.nan), auto_trim=np.full(n, auto_trim),
+                        cmd=cmd)
+
+
+def apply_events(events: list[Event], t: float, cs: ControlState, ap, twa: NDArray,
+                 psi: NDArray, sail_index) -> None:
+    """Fire the events due at time ``t`` (mutates ``cs`` and the autopilot ``ap``)."""
+    for ev in events:
+        if ev.fired is None:
+            ev.fired = np.zeros(cs.n, dtype=bool)
+        due = (~ev.fired) & (t + 1e-9 >= ev.t_s)
+        if not due.any():
+            continue
+        ev.fired |= due
+        p = ev.params
+        rate = p.get("turn_rate_deg_s")
+        rate = None if rate is None else float(rate) * DEG
+        side = np.where(ap.target >= 0.0, 1.0, -1.0)
+        typ = ev.type
+        if typ in ("tack", "gybe", "bear_away", "luff_up", "course"):
+            cur = np.where(ap.mode == 0, ap.target, twa)
+            side = np.where(cur >= 0.0, 1.0, -1.0)
+            mag = np.abs(cur) if p.get("twa_deg") is None else abs(float(p["twa_deg"])) * DEG
+            if typ == "tack":
+                tgt = -side * mag
+            elif typ == "gybe":
+                tgt = side * (2 * np.pi - mag)  # +150 -> +210 (= -150) through 180
+            else:
+                tgt = side * mag
+            # keep the autopilot reference continuous with the present TWA when it was off
+            ap.ref = np.where(due & (ap.mode != 0), twa, ap.ref)
+            ap.ref = np.where(due & (cs.mode != AP), twa, ap.ref)
+            if typ == "gybe":
+                ap.ref = np.where(due & (np.abs(ap.ref) > np.pi / 2) & (ap.ref * side < 0),
+                                  ap.ref + side * 2 * np.pi, ap.ref)
+            ap.set_target(due, tgt, mode=0, turn_rate=rate)
+            cs.mode = np.where(due, AP, cs.mode)
+        elif typ == "heading":
+            tgt = float(p["heading_deg"]) * DEG
+            unwrapped = psi + ((tgt - psi + np.pi) % (2 * np.pi) - np.pi)
+            ap.ref = np.where(due & (ap.mode != 1), psi, ap.ref)
+            ap.set_target(due, unwrapped, mode=1, turn_rate=rate)
+            cs.mode = np.where(due, AP, cs.mode)
+        elif typ == "head_to_wind":
+            ap.ref = np.where(due & ((ap.mode != 0) | (cs.mode != AP)), twa, ap.ref)
+            ap.set_target(due, np.zeros(cs.n), mode=0, turn_rate=rate)
+            cs.mode = np.where(due, AP, cs.mode)
+            cs.release_awa = np.where(due, float(p.get("release_awa_deg", 25.0)) * DEG,
+                                      cs.release_awa)
+        elif typ == "release_sheets":
+            cs.cmd["sheet"] = np.where(due, 0.0, cs.cmd["sheet"])
+        elif typ == "trim_sheets":
+            cs.cmd["sheet"] = np.where(due, 1.0, cs.cmd["sheet"])
+        elif typ == "rudder":
+            cs.mode = np.where(due, FIXED, cs.mode)
+            cs.rudder_fixed = np.where(due, float(p["rudder_deg"]) * DEG, cs.rudder_fixed)
+        elif typ == "rudder_table":
+            tab = np.asarray(p["table"], dtype=float).reshape(-1, 2)
+            cs.table = np.column_stack([tab[:, 0], tab[:, 1] * DEG])
+            cs.table_t0 = np.where(due, ev.t_s, cs.table_t0)
+            cs.mode = np.where(due, TABLE, cs.mode)
+        elif typ == "zigzag":
+            cs.zz = {"rudder": float(p.get("rudder_deg", 5.0)) * DEG,
+                     "low": float(p.get("twa_low_deg", 40.0)) * DEG,
+                     "high": float(p.get("twa_high_deg", 50.0)) * DEG,
+                     "cycles": int(p.get("cycles", 5))}
+            cs.mode = np.where(due, ZIGZAG, cs.mode)
+            cs.zz_sign = np.where(due, 1.0, cs.zz_sign)
+            cs.zz_count = np.where(due, 0, cs.zz_count)
+            cs.zz_center = np.where(due, cs.cmd["rudder"], cs.zz_center)
+        elif typ == "autopilot":
+            if p.get("heading_deg") is not None:
+                tgt = float(p["heading_deg"]) * DEG
+                unwrapped = psi + ((tgt - psi + np.pi) % (2 * np.pi) - np.pi)
+                ap.ref = np.where(due, psi, ap.ref)
+                ap.set_target(due, unwrapped, mode=1, turn_rate=rate)
+            else:
+                s = np.where(twa >= 0, 1.0, -1.0)
+                tgt = twa if p.get("twa_deg") is None else s * abs(float(p["twa_deg"])) * DEG
+                ap.ref = np.where(due, twa, ap.ref)
+                ap.set_target(due, tgt, mode=0, turn_rate=rate)
+            cs.mode = np.where(due, AP, cs.mode)
+        elif typ == "tab":
+            cs.cmd["tab"] = np.where(due, float(p["tab_deg"]) * DEG, cs.cmd["tab"])
+        elif typ == "cant":
+            cs.cmd["cant_w"] = np.where(due, float(p["cant_deg"]) * DEG, cs.cmd["cant_w"])
+        elif typ == "trim":
+            for key in ("flat", "reef", "crew"):
+                if p.get(key) is not None:
+                    cs.cmd[key + "_w"] = np.where(due, float(p[key]), cs.cmd[key + "_w"])
+            cs.auto_trim = np.where(due, bool(p.get("auto", False)), cs.auto_trim)
+        elif typ == "sails":
+            idx = sail_index(p["sail_set"])
+            cs.cmd["sail_set"] = np.where(due, idx, cs.cmd["sail_set"])
+        del side
+
+
+def zigzag_rudder(cs: ControlState, twa: NDArray, ap) -> NDArray:
+    """Paper test 5 (bang-bang on TWA): the steady helm +- ``rudder_deg``; returns the rudder
+    command for every member."""
+    side = np.where(twa >= 0, 1.0, -1.0)
+    a = np.abs(twa)
+    z = cs.zz
+    active = cs.mode == ZIGZAG
+    to_bear = active & (cs.zz_sign > 0) & (a <= z["low"])
+    to_luff = active & (cs.zz_sign < 0) & (a >= z["high"])
+    cs.zz_sign = np.where(to_bear, -1.0, np.where(to_luff, 1.0, cs.zz_sign))
+    cs.zz_count = cs.zz_count + to_bear.astype(int) + to_luff.astype(int)
+    done = active & (cs.zz_count >= 2 * z["cycles"])
+    if done.any():
+        mean = side * 0.5 * (z["low"] + z["high"])
+        ap.ref = np.where(done, twa, ap.ref)
+        ap.set_target(done, mean, mode=0)
+        ap.integ = np.where(done, 0.0, ap.integ)
+        cs.mode = np.where(done, AP, cs.mode)
+    return cs.zz_center + cs.zz_sign * side * z["rudder"]

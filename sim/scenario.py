@@ -1,0 +1,296 @@
+"""Scenario files (TOML): boat, initial state, wind, controller, manoeuvres, duration, gates.
+
+Validated like the boat files: every problem is reported on its own line naming the file, the
+key (dotted path), the value and what is allowed; unknown keys are errors (with the closest
+allowed key suggested). The full key list is :data:`SCHEMA` and ``docs/sim.md``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from forces.errors import UserError
+from sim.manoeuvres import EVENT_FIELDS
+
+NUM = "number"
+POS = "positive number"
+NONNEG = "non-negative number"
+BOOL = "boolean"
+STR = "string"
+INT = "integer"
+PAIRS = "list of [number, number] pairs"
+PAIR = "list of two numbers"
+NUM_OR_STR = "number or string"
+TABLE_LIST = "list of tables"
+
+SCHEMA: dict[str, Any] = {
+    "name": STR,
+    "description": STR,
+    "boat": STR,
+    "duration_s": POS,
+    "dt_s": POS,
+    "seed": INT,
+    "controller": ("autopilot", "prescribed", "none"),
+    "wind": {
+        "tws_kn": NONNEG, "twd_deg": NUM, "gust_sigma_kn": NONNEG, "gust_dir_sigma_deg": NONNEG,
+        "gust_tau_s": POS, "osc_amplitude_deg": NONNEG, "osc_period_s": NONNEG,
+        "osc_phase_deg": NUM, "ramp_kn_per_s": NUM, "ramp_deg_per_s": NUM,
+        "ramp_start_s": NONNEG, "ramp_end_s": NONNEG, "shifts": TABLE_LIST,
+    },
+    "current": {"speed_kn": NONNEG, "toward_deg": NUM},
+    "initial": {
+        "mode": ("steady", "explicit", "rest"),
+        "twa_deg": NUM_OR_STR, "heading_deg": NUM, "sail_set": NUM_OR_STR, "refine": BOOL,
+        "speed_kn": NONNEG, "heel_deg": NUM, "drift_deg": NUM, "yaw_rate_deg_s": NUM,
+        "rudder_deg": NUM, "flat": NUM, "reef": NUM, "crew": NUM, "sheet": NUM, "tab_deg": NUM,
+        "north_m": NUM, "east_m": NUM,
+    },
+    "autopilot": {"mode": ("twa", "heading"), "kp": NONNEG, "ki": NONNEG, "kd": NONNEG,
+                  "turn_rate_deg_s": POS, "turn_accel_deg_s2": POS, "twa_deg": NUM,
+                  "heading_deg": NUM},
+    "trim": {"auto": BOOL, "flat": NUM, "reef": NUM, "crew": NUM, "tab_deg": NUM},
+    "actuators": {
+        f"{a}_{k}": POS for a in ("rudder", "tab", "flat", "reef", "crew", "sheet")
+        for k in ("rate", "lag_s")
+    },
+    "manoeuvres": TABLE_LIST,
+    "prescribed": {"rudder_deg": PAIRS, "log": STR, "start_s": NONNEG},
+    "gates": {
+        "tack_within_s": POS, "head_to_wind": BOOL, "peak_heel_max_deg": POS,
+        "speed_recovered_pct": POS, "speed_recovered_within_s": POS, "speed_hold_pct": POS,
+        "heel_hold_deg": POS, "turn_min_deg": POS, "turn_max_deg": POS,
+        "min_speed_below_kn": NONNEG, "final_speed_below_kn": NONNEG,
+        "twa_range_deg": PAIR, "distance_lost_max_m": NONNEG, "mean_speed_min_kn": NONNEG,
+    },
+    "outputs": {"rate_hz": POS, "forces": BOOL},
+    "dynamics": {"munk": BOOL, "heave_pitch": BOOL, "flog_cd": NONNEG},
+    "ensemble": {"members": INT, "seed": INT, "time_spread_s": PAIR, "turn_rate_deg_s": PAIR,
+                 "tws_sd_pct": NONNEG, "twd_sd_deg": NONNEG, "twa_sd_deg": NONNEG},
+}
+SHIFT_KEYS = {"t_s": NUM, "dtwd_deg": NUM, "dtws_kn": NUM, "rise_s": POS}
+MANOEUVRE_COMMON = {"type", "t_s"}
+
+
+@dataclass
+class Scenario:
+    path: Path
+    data: dict[str, Any]
+    name: str
+    boat_path: Path
+    duration_s: float
+    dt_s: float
+    seed: int
+    controller: str
+    manoeuvres: list[dict[str, Any]] = field(default_factory=list)
+
+    def section(self, name: str) -> dict[str, Any]:
+        return dict(self.data.get(name, {}))
+
+
+def _check(path: str, value: Any, kind: Any, problems: list[str], file: str) -> None:
+    def err(what: str) -> None:
+        shown = repr(value)
+        if len(shown) > 60:
+            shown = shown[:57] + "..."
+        problems.append(f"{file}: {path} = {shown}: {what}")
+
+    isnum = isinstance(value, int | float) and not isinstance(value, bool)
+    if isinstance(kind, tuple):
+        if value not in kind:
+            err("allowed: " + ", ".join(repr(k) for k in kind))
+    elif kind == STR:
+        if not isinstance(value, str):
+            err("must be a string")
+    elif kind == BOOL:
+        if not isinstance(value, bool):
+            err("must be true or false")
+    elif kind == INT:
+        if isinstance(value, bool) or not isinstance(value, int):
+            err("must be an integer")
+        elif value < 0:
+            err("must be at least 0")
+    elif kind in (NUM, POS, NONNEG):
+        if not isnum or not math.isfinite(float(value)):
+            err("must be a number")
+        elif kind == POS and value <= 0:
+            err("must be greater than 0")
+        elif kind == NONNEG and value < 0:
+            err("must be at least 0")
+    elif kind == NUM_OR_STR:
+        if not (isnum or isinstance(value, str)):
+            err("must be a number or a string")
+    elif kind == PAIR:
+        if not (isinstance(value, list) and len(value) == 2
+                and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)):
+            err("must be a list of two numbers")
+    elif kind == PAIRS:
+        ok = isinstance(value, list) and len(value) >= 1 and all(
+            isinstance(p, list) and len(p) == 2
+            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in p)
+            for p in value)
+        if ok:
+            ts = [p[0] for p in value]
+            if any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
+                err("times (first numbers) must increase")
+        else:
+            err("must be a list of [time_s, value] pairs")
+
+
+def _unknown(path: str, key: str, allowed: Any, problems: list[str], file: str,
+             value: Any) -> None:
+    close = difflib.get_close_matches(key, list(allowed), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    where = f"[{path}]" if path else "the top level"
+    shown = "{...}" if isinstance(value, dict) else repr(value)
+    problems.append(f"{file}: {path + '.' if path else ''}{key} = {shown[:40]}: unknown key{hint};"
+                    f" allowed in {where}: " + ", ".join(sorted(allowed)))
+
+
+def validate(data: dict[str, Any], file: str) -> list[str]:
+    problems: list[str] = []
+    for key, value in data.items():
+        if key not in SCHEMA:
+            _unknown("", key, SCHEMA, problems, file, value)
+            continue
+        kind = SCHEMA[key]
+        if isinstance(kind, dict):
+            if not isinstance(value, dict):
+                problems.append(f"{file}: {key} = {value!r}: must be a table [{key}]")
+                continue
+            for k2, v2 in value.items():
+                if k2 not in kind:
+                    _unknown(key, k2, kind, problems, file, v2)
+                    continue
+                if kind[k2] == TABLE_LIST:
+                    if key == "wind" and k2 == "shifts":
+                        _check_tables("wind.shifts", v2, SHIFT_KEYS, problems, file)
+                    continue
+                _check(f"{key}.{k2}", v2, kind[k2], problems, file)
+        elif kind == TABLE_LIST:
+            if key == "manoeuvres":
+                _check_manoeuvres(value, problems, file)
+        else:
+            _check(key, value, kind, problems, file)
+    if "boat" not in data:
+        problems.append(f"{file}: boat is missing: required (path of the boat file, relative "
+                        "to the scenario file)")
+    if "duration_s" not in data:
+        problems.append(f"{file}: duration_s is missing: required (run length in seconds)")
+    ini = data.get("initial", {})
+    if isinstance(ini, dict):
+        mode = ini.get("mode", "steady")
+        if mode == "steady" and "twa_deg" in ini:
+            v = ini["twa_deg"]
+            if isinstance(v, str) and v not in ("beat", "run", "-beat", "-run"):
+                problems.append(f"{file}: initial.twa_deg = {v!r}: a number (deg) or 'beat', "
+                                "'run', '-beat', '-run' (the VPP's optimum VMG angles)")
+        if mode == "explicit" and "speed_kn" not in ini:
+            problems.append(f"{file}: initial.speed_kn is missing: required with mode = "
+                            "'explicit'")
+    if data.get("controller") == "prescribed":
+        pr = data.get("prescribed", {})
+        if not isinstance(pr, dict) or ("rudder_deg" not in pr and "log" not in pr):
+            problems.append(f"{file}: prescribed is missing: controller = 'prescribed' needs "
+                            "[prescribed] rudder_deg = [[t_s, deg], ...] or log = FILE")
+    g = data.get("gates", {})
+    if isinstance(g, dict) and ("speed_recovered_pct" in g) != ("speed_recovered_within_s" in g):
+        problems.append(f"{file}: gates.speed_recovered_pct: needs gates.speed_recovered_within_s"
+                        " too (and the reverse)")
+    return problems
+
+
+def _check_tables(path: str, value: Any, keys: dict[str, Any], problems: list[str],
+                  file: str) -> None:
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        problems.append(f"{file}: {path} = {value!r:.40}: must be a list of tables")
+        return
+    for i, item in enumerate(value):
+        for k, v in item.items():
+            if k not in keys:
+                _unknown(f"{path}[{i}]", k, keys, problems, file, v)
+            else:
+                _check(f"{path}[{i}].{k}", v, keys[k], problems, file)
+
+
+def _check_manoeuvres(value: Any, problems: list[str], file: str) -> None:
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        problems.append(f"{file}: manoeuvres: must be an array of tables [[manoeuvres]]")
+        return
+    for i, item in enumerate(value):
+        path = f"manoeuvres[{i}]"
+        typ = item.get("type")
+        if typ not in EVENT_FIELDS:
+            problems.append(f"{file}: {path}.type = {typ!r}: allowed: "
+                            + ", ".join(repr(t) for t in EVENT_FIELDS))
+            continue
+        if "t_s" not in item:
+            problems.append(f"{file}: {path}.t_s is missing: required (event time, s)")
+        allowed = EVENT_FIELDS[typ] | MANOEUVRE_COMMON
+        for k, v in item.items():
+            if k not in allowed:
+                _unknown(path, k, allowed, problems, file, v)
+            elif k == "table":
+                _check(f"{path}.table", v, PAIRS, problems, file)
+            elif k in ("sail_set",):
+                _check(f"{path}.{k}", v, NUM_OR_STR, problems, file)
+            elif k == "auto":
+                _check(f"{path}.{k}", v, BOOL, problems, file)
+            elif k == "cycles":
+                _check(f"{path}.{k}", v, INT, problems, file)
+            elif k != "type":
+                _check(f"{path}.{k}", v, NONNEG if k == "t_s" else NUM, problems, file)
+        if typ == "rudder" and "rudder_deg" not in item:
+            problems.append(f"{file}: {path}.rudder_deg is missing: required for type 'rudder'")
+        if typ == "heading" and "heading_deg" not in item:
+            problems.append(f"{file}: {path}.heading_deg is missing: required for 'heading'")
+        if typ == "rudder_table" and "table" not in item:
+            problems.append(f"{file}: {path}.table is missing: required for 'rudder_table'")
+
+
+def resolve_boat_path(text: str, scenario_path: Path) -> Path:
+    """Boat path relative to the scenario file, else to the current folder, else to the
+    package's ``scenarios/`` folder (so ``boats/yd41.toml`` always works)."""
+    p = Path(text)
+    if p.is_absolute():
+        return p
+    for base in (scenario_path.parent, Path.cwd(), Path(__file__).resolve().parent.parent
+                 / "scenarios"):
+        cand = base / p
+        if cand.exists():
+            return cand
+    return scenario_path.parent / p
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise UserError(f"{p}: no such scenario file") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise UserError(f"{p}: cannot read the scenario file ({exc.__class__.__name__})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise UserError(f"{p}: not valid TOML: {exc}") from None
+    return scenario_from_dict(data, p)
+
+
+def scenario_from_dict(data: dict[str, Any], path: Path) -> Scenario:
+    problems = validate(data, str(path))
+    if problems:
+        raise UserError(*problems)
+    boat_path = resolve_boat_path(data["boat"], path)
+    if not boat_path.exists():
+        raise UserError(f"{path}: boat = {data['boat']!r}: no such boat file (looked next to "
+                        "the scenario, in the current folder and in the package's scenarios/)")
+    return Scenario(path=path, data=data, name=str(data.get("name", path.stem)),
+                    boat_path=boat_path, duration_s=float(data["duration_s"]),
+                    dt_s=float(data.get("dt_s", 0.02)), seed=int(data.get("seed", 0)),
+                    controller=str(data.get("controller", "autopilot")),
+                    manoeuvres=list(data.get("manoeuvres", [])))

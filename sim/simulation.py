@@ -1,0 +1,351 @@
+"""The simulation object: state + dynamics + environment + controllers, stepped with RK4.
+
+See ``docs/sim.md`` for the public API (re-exported by :mod:`sim.api`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from forces.constants import DEG, KNOT
+from forces.wind import Z0_M, ZREF_M, rotation_body_to_ned
+from sim import actuators as act_mod
+from sim.autopilot import Autopilot, AutopilotGains
+from sim.autotrim import TrimTable, default_table
+from sim.dynamics import Dynamics, Env
+from sim.integrator import rk4_step
+from sim.kinematics import wrap_pi
+from sim.manoeuvres import (
+    AP,
+    FIXED,
+    TABLE,
+    ZIGZAG,
+    Event,
+    apply_events,
+    new_control_state,
+    zigzag_rudder,
+)
+from sim.state import BoatState
+
+
+def fast_apparent_wind(tws, twd, eta, nu, ce) -> tuple[NDArray, NDArray]:
+    """(AWS, AWA) at the body point ``ce`` (3,) including the boat's rotation, written out
+    (same result as ``forces.wind.apparent_wind_body`` + ``awa_aws_from_relative``)."""
+    if eta.shape[0] == 1:
+        return _fast_apparent_wind1(float(tws[0]), float(twd[0]), eta[0], nu[0], ce)
+    phi, th, psi = eta[:, 3], eta[:, 4], eta[:, 5]
+    cf, sf, ct, st_, cp, sp = (np.cos(phi), np.sin(phi), np.cos(th), np.sin(th), np.cos(psi),
+                               np.sin(psi))
+    rx, ry, rz = ce
+    down = -st_ * rx + ct * sf * ry + ct * cf * rz
+    h = np.maximum(-eta[:, 2] - down, 0.05)
+    vt = tws * (np.log(h / Z0_M) / np.log(ZREF_M / Z0_M))
+    # air velocity (NED) -vt (cos twd, sin twd, 0) in body axes: R^T v
+    an, ae = -vt * np.cos(twd), -vt * np.sin(twd)
+    a1 = cp * an + sp * ae  # along the heading (horizontal)
+    a2 = -sp * an + cp * ae  # across
+    bx = ct * a1
+    by = sf * st_ * a1 + cf * a2
+    p, q, r = nu[:, 3], nu[:, 4], nu[:, 5]
+    vx = bx - (nu[:, 0] + q * rz - r * ry)
+    vy = by - (nu[:, 1] + r * rx - p * rz)
+    return np.hypot(vx, vy), np.arctan2(-vy, -vx)
+
+
+def _fast_apparent_wind1(tws: float, twd: float, eta, nu, ce) -> tuple[NDArray, NDArray]:
+    phi, th, psi = float(eta[3]), float(eta[4]), float(eta[5])
+    cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+    cp, sp = math.cos(psi), math.sin(psi)
+    rx, ry, rz = float(ce[0]), float(ce[1]), float(ce[2])
+    down = -st_ * rx + ct * sf * ry + ct * cf * rz
+    h = max(-float(eta[2]) - down, 0.05)
+    vt = tws * (math.log(h / Z0_M) / math.log(ZREF_M / Z0_M))
+    an, ae = -vt * math.cos(twd), -vt * math.sin(twd)
+    a1 = cp * an + sp * ae
+    a2 = -sp * an + cp * ae
+    bx = ct * a1
+    by = sf * st_ * a1 + cf * a2
+    u, v, p, q, r = float(nu[0]), float(nu[1]), float(nu[3]), float(nu[4]), float(nu[5])
+    vx = bx - (u + q * rz - r * ry)
+    vy = by - (v + r * rx - p * rz)
+    return np.array([math.hypot(vx, vy)]), np.array([math.atan2(-vy, -vx)])
+
+
+@dataclass
+class Controls:
+    """Commands for one step; ``None`` = from the controller / auto-trim. Broadcast to (n,).
+
+    ``crew`` is the windward fraction (1 = all crew fully to windward, ``docs/conventions.md``)
+    and ``cant_rad`` the canting-keel angle to windward;
+    ``sheet`` 1 = trimmed, 0 = released; ``sail_set`` an index of the aero model's sail sets
+    (-1: no sails).
+    """
+
+    rudder_rad: Any = None
+    tab_rad: Any = None
+    flat: Any = None
+    reef: Any = None
+    crew: Any = None
+    sheet: Any = None
+    sail_set: Any = None
+    cant_rad: Any = None
+
+
+@dataclass
+class Recorder:
+    every: int = 1
+    rows: list[dict[str, NDArray]] = field(default_factory=list)
+
+    def arrays(self) -> dict[str, NDArray]:
+        """field -> (n_samples, n_boats) arrays (``t_s`` is (n_samples,))."""
+        if not self.rows:
+            return {}
+        keys = self.rows[0].keys()
+        return {k: np.array([r[k] for r in self.rows]) for k in keys}
+
+
+class Simulation:
+    """n boats stepped together (``n = 1`` for one boat)."""
+
+    def __init__(self, dyn: Dynamics, state: BoatState, env: Env, *, dt_s: float = 0.02,
+                 gains: AutopilotGains | None = None, autopilot_mode: str = "twa",
+                 controller: str = "autopilot", autotrim: TrimTable | None | bool = True,
+                 events: list[Event] | None = None, trim: dict[str, float] | None = None,
+                 actuator_overrides: dict[str, dict[str, float]] | None = None,
+                 record_every: int | None = None, name: str = "boat") -> None:
+        self.dyn = dyn
+        self.env = env
+        self.dt_s = float(dt_s)
+        self.name = name
+        self.n = state.n
+        self.k = 0
+        self.t0 = 0.0
+        self.specs = act_mod.with_overrides(act_mod.default_specs(dyn.boat),
+                                            actuator_overrides or {})
+        g = gains or AutopilotGains(max_rudder_rad=self.specs["rudder"].hi)
+        self.autopilot = Autopilot(self.n, g, autopilot_mode)
+        if autotrim is True:
+            autotrim = default_table()
+        self.trim_table: TrimTable | None = autotrim or None
+        self.events = list(events or [])
+        trim = trim or {}
+        st = state.copy()
+        self._fill_state(st)
+        self.state = st
+        cmd = {k: v.copy() for k, v in st.act.items()}
+        cmd["flat_w"] = np.full(self.n, float(trim.get("flat", 1.0))) if "flat" in trim \
+            else st.act["flat"].copy()
+        cmd["reef_w"] = np.full(self.n, float(trim.get("reef", 1.0))) if "reef" in trim \
+            else st.act["reef"].copy()
+        obs = self._quick_obs()
+        side = np.where(obs["awa"] >= 0, 1.0, -1.0)
+        cmd["crew_w"] = np.full(self.n, float(trim["crew"])) if "crew" in trim \
+            else st.act["crew"] * side
+        cmd["cant_w"] = st.act["cant"] * side
+        self.cs = new_control_state(self.n, cmd, self.trim_table is not None)
+        if controller == "none":
+            self.cs.mode[:] = FIXED
+            self.cs.rudder_fixed = st.act["rudder"].copy()
+        self.autopilot.reset(obs["twa"], self.state.eta[:, 5], st.act["rudder"],
+                             st.nu[:, 0])
+        self.recorder = Recorder(every=record_every or max(1, int(round(0.1 / self.dt_s))))
+        self._f = lambda t, x, a: self.dyn.rhs(t, x, a, self.env)
+
+    # ------------------------------------------------------------------ state
+    def _fill_state(self, st: BoatState) -> None:
+        eta = st.eta
+        bad = ~np.isfinite(eta[:, 2])
+        eta[bad, 2] = self.dyn.restoring.down0_m
+        for k, v in (("rudder", 0.0), ("tab", 0.0), ("flat", 1.0), ("reef", 1.0),
+                     ("crew", 0.0), ("sheet", 1.0), ("cant", 0.0)):
+            st.act.setdefault(k, np.full(st.n, v))
+        st.act.setdefault("sail_set", np.zeros(st.n, dtype=int))
+
+    @property
+    def t_s(self) -> float:
+        return self.t0 + self.k * self.dt_s
+
+    def set_state(self, state: BoatState, t_s: float | None = None) -> None:
+        st = state.copy()
+        self._fill_state(st)
+        self.state = st
+        if t_s is not None:
+            self.t0, self.k = float(t_s), 0
+        obs = self._quick_obs()
+        for key in ("rudder", "tab", "flat", "reef", "sheet", "cant", "sail_set"):
+            self.cs.cmd[key] = st.act[key].copy()
+        self.cs.cmd["crew_w"] = st.act["crew"] * np.where(obs["awa"] >= 0, 1.0, -1.0)
+        self.cs.cmd["cant_w"] = st.act["cant"] * np.where(obs["awa"] >= 0, 1.0, -1.0)
+        self.autopilot.reset(obs["twa"], st.eta[:, 5], st.act["rudder"], st.nu[:, 0])
+
+    # ------------------------------------------------------------------ observation
+    def _quick_obs(self) -> dict[str, NDArray]:
+        st = self.state
+        tws, twd = self.env.wind_at(self.t_s)
+        psi = st.eta[:, 5]
+        twa = wrap_pi(twd - psi)
+        aws, awa = fast_apparent_wind(tws, twd, st.eta, st.nu, self._ce_body())
+        return {"tws": tws, "twd": twd, "twa": twa, "awa": awa, "aws": aws}
+
+    def _ce_body(self) -> NDArray:
+        x, z = self.dyn.sail_ce_file
+        m = self.dyn.mass
+        return np.array([m.x_cg_m - x, 0.0, m.z_cg_m - z])
+
+    def observe(self) -> dict[str, NDArray]:
+        """Everything a user or a log wants, (n,) arrays (SI and edge units)."""
+        st = self.state
+        q = self._quick_obs()
+        eta, nu = st.eta, st.nu
+        rot = rotation_body_to_ned(eta[:, 3:6])
+        vel = np.einsum("nij,nj->ni", rot, nu[:, 0:3])
+        cur = np.broadcast_to(self.env.current_ned_ms, (self.n, 3))
+        wn, we = vel[:, 0] - cur[:, 0], vel[:, 1] - cur[:, 1]  # horizontal water track
+        psi = eta[:, 5]
+        ur = wn * np.cos(psi) + we * np.sin(psi)
+        vr = -wn * np.sin(psi) + we * np.cos(psi)
+        stw = np.hypot(ur, vr)
+        cog = np.arctan2(vel[:, 1], vel[:, 0])
+        sog = np.hypot(vel[:, 0], vel[:, 1])
+        # VMG: velocity component towards the wind (positive upwind) along TWD
+        up = np.stack([np.cos(q["twd"]), np.sin(q["twd"])], axis=1)
+        vmg = vel[:, 0] * up[:, 0] + vel[:, 1] * up[:, 1]
+        a = st.act
+        return {
+            "t_s": np.full(self.n, self.t_s),
+            "north_m": eta[:, 0].copy(), "east_m": eta[:, 1].copy(), "down_m": eta[:, 2].copy(),
+            "heel_deg": eta[:, 3] / DEG, "pitch_deg": eta[:, 4] / DEG,
+            "heading_deg": np.mod(eta[:, 5], 2 * np.pi) / DEG,
+            "speed_ms": stw, "speed_kn": stw / KNOT, "sog_kn": sog / KNOT,
+            "cog_deg": np.mod(cog, 2 * np.pi) / DEG,
+            "leeway_deg": np.arctan2(vr, ur) / DEG,
+            "vn_ms": vel[:, 0].copy(), "ve_ms": vel[:, 1].copy(),
+            "u_ms": nu[:, 0].copy(), "v_ms": nu[:, 1].copy(), "w_ms": nu[:, 2].copy(),
+            "roll_rate_deg_s": nu[:, 3] / DEG, "pitch_rate_deg_s": nu[:, 4] / DEG,
+            "yaw_rate_deg_s": nu[:, 5] / DEG,
+            "twa_deg": q["twa"] / DEG, "tws_kn": q["tws"] / KNOT, "twd_deg": q["twd"] / DEG,
+            "awa_deg": q["awa"] / DEG, "aws_kn": q["aws"] / KNOT, "vmg_kn": vmg / KNOT,
+            "rudder_deg": a["rudder"] / DEG, "tab_deg": a["tab"] / DEG, "flat": a["flat"].copy(),
+            "reef": a["reef"].copy(), "crew": a["crew"].copy(), "sheet": a["sheet"].copy(),
+            "sail_set": a["sail_set"].astype(float),
+            "rudder_cmd_deg": self.cs.cmd["rudder"] / DEG,
+        }
+
+    def forces(self) -> dict[str, NDArray]:
+        """Force breakdown at the current state (for logs): body-axis parts, N and N m."""
+        st = self.state
+        x = np.concatenate([st.eta, st.nu], axis=1)
+        tau, parts = self.dyn.tau(self.t_s, x, st.act, self.env, want_parts=True)
+        out: dict[str, NDArray] = {}
+        names = ("X_N", "Y_N", "Z_N", "K_Nm", "M_Nm", "N_Nm")
+        for key in ("aero", "hydro"):
+            if key + "_F" in parts:
+                f = np.concatenate([parts[key + "_F"], parts[key + "_M"]], axis=1)
+                for i, nm in enumerate(names):
+                    out[f"{key}_{nm}"] = f[:, i]
+        for key in ("restoring", "damping"):
+            if key in parts:
+                for i, nm in enumerate(names):
+                    out[f"{key}_{nm}"] = parts[key][:, i]
+        for i, nm in enumerate(names):
+            out[f"total_{nm}"] = tau[:, i]
+        for key, val in parts.items():
+            if key.startswith("hydro_") and np.ndim(val) == 1:
+                out[key] = val
+        return out
+
+    # ------------------------------------------------------------------ stepping
+    def _commands(self, controls: Controls | None) -> dict[str, NDArray]:
+        q = self._quick_obs()
+        st = self.state
+        cs = self.cs
+        ap = self.autopilot
+        apply_events(self.events, self.t_s, cs, ap, q["twa"], st.eta[:, 5], self._sail_index)
+        cmd = cs.cmd
+        rud = ap.command(self.dt_s, st.eta[:, 5], st.nu[:, 5], q["twd"], st.nu[:, 0])
+        mode = cs.mode
+        if np.any(mode != AP):
+            if cs.table is not None:
+                tt = self.t_s - cs.table_t0
+                tab = np.interp(tt, cs.table[:, 0], cs.table[:, 1])
+                rud = np.where(mode == TABLE, tab, rud)
+            rud = np.where(mode == FIXED, cs.rudder_fixed, rud)
+            if np.any(mode == ZIGZAG):
+                rud = np.where(mode == ZIGZAG, zigzag_rudder(cs, q["twa"], ap), rud)
+        cmd["rudder"] = rud
+        pending = np.isfinite(cs.release_awa)
+        if pending.any():
+            rel = pending & (np.abs(q["awa"]) < cs.release_awa)
+            cmd["sheet"] = np.where(rel, 0.0, cmd["sheet"])
+            cs.release_awa = np.where(rel, np.nan, cs.release_awa)
+        side = np.where(q["awa"] >= 0, 1.0, -1.0)
+        if self.trim_table is not None and cs.auto_trim.any():
+            f, r, c = self.trim_table.at(q["awa"])
+            au = cs.auto_trim
+            flat = np.where(au, f, cmd["flat_w"])
+            reef = np.where(au, r, cmd["reef_w"])
+            crew_w = np.where(au, c, cmd["crew_w"])
+        else:
+            flat, reef, crew_w = cmd["flat_w"], cmd["reef_w"], cmd["crew_w"]
+        # with the sheets eased the sails stop heeling the boat: the crew comes inboard with them
+        crew_w = crew_w * np.clip(cmd["sheet"], 0.0, 1.0)
+        out = {"rudder": cmd["rudder"], "tab": cmd["tab"], "flat": flat, "reef": reef,
+               "crew": crew_w * side, "sheet": cmd["sheet"], "cant": cmd["cant_w"] * side,
+               "sail_set": cmd["sail_set"]}
+        if controls is not None:
+            n = self.n
+            for fld, key in (("rudder_rad", "rudder"), ("tab_rad", "tab"), ("flat", "flat"),
+                             ("reef", "reef"), ("sheet", "sheet")):
+                val = getattr(controls, fld)
+                if val is not None:
+                    out[key] = np.broadcast_to(np.asarray(val, dtype=float), (n,)).copy()
+            if controls.crew is not None:
+                out["crew"] = np.broadcast_to(np.asarray(controls.crew, float), (n,)) * side
+            if controls.cant_rad is not None:  # to windward, like the crew
+                out["cant"] = np.broadcast_to(np.asarray(controls.cant_rad, float), (n,)) * side
+            if controls.sail_set is not None:
+                out["sail_set"] = np.broadcast_to(np.asarray(controls.sail_set, int), (n,))
+        return out
+
+    def _sail_index(self, name: Any) -> int:
+        if isinstance(name, int | np.integer):
+            return int(name)
+        if name in ("none", ""):
+            return -1
+        am = self.dyn.aero_model
+        sets = tuple(getattr(am, "sail_sets", ()))
+        return sets.index(name) if name in sets else 0
+
+    def step(self, controls: Controls | None = None) -> BoatState:
+        """Advance one step of ``dt_s``; returns the new state."""
+        if self.k % self.recorder.every == 0 and self.recorder.every > 0 and self._recording:
+            self.recorder.rows.append(self.observe())
+        cmd = self._commands(controls)
+        st = self.state
+        act0 = st.act
+        act1 = act_mod.advance(self.specs, act0, cmd, self.dt_s)
+        x = np.concatenate([st.eta, st.nu], axis=1)
+        x1 = rk4_step(self._f, self.t_s, x, self.dt_s, act0, act1)
+        x1[:, 5] = np.mod(x1[:, 5], 2 * np.pi)
+        self.state = BoatState(x1[:, 0:6], x1[:, 6:12], act1)
+        self.k += 1
+        return self.state
+
+    _recording = False
+
+    def record(self, on: bool = True) -> None:
+        """Start (or stop) recording ``observe()`` every ``recorder.every`` steps."""
+        self._recording = on
+
+    def run(self, duration_s: float, callback=None) -> BoatState:
+        n = int(round(duration_s / self.dt_s))
+        for _ in range(n):
+            self.step()
+            if callback is not None:
+                callback(self)
+        return self.state

@@ -1,0 +1,165 @@
+"""Equations of motion and integrator: roll decay vs closed form, RK4 order, energy, mirror."""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import pytest
+
+from forces.boat import load_boat
+from forces.constants import KNOT, G
+from forces.wind import WindField
+from sim.api import make_env
+from sim.dynamics import DynOptions, Env, build_dynamics, coriolis_exact
+from sim.integrator import rk4_step
+
+BOAT = "scenarios/boats/yd41.toml"
+
+
+@lru_cache(maxsize=1)
+def full():
+    return build_dynamics(load_boat(BOAT))
+
+
+def bare(**kw):
+    opts = DynOptions(aero=False, hydro=False, **kw)
+    d = full()
+    return d.with_options(**{f.name: getattr(opts, f.name)
+                             for f in opts.__dataclass_fields__.values()})
+
+
+ACT = {"rudder": np.zeros(1), "tab": np.zeros(1), "flat": np.ones(1), "reef": np.ones(1),
+       "crew": np.zeros(1), "sheet": np.ones(1), "cant": np.zeros(1),
+       "sail_set": np.zeros(1, dtype=int)}
+
+
+def integrate(d, x0, dt, t_end, env=None):
+    env = env or Env(None)
+    x = x0.copy()
+    out = [x[0].copy()]
+    for i in range(int(round(t_end / dt))):
+        x = rk4_step(lambda t, y, a: d.rhs(t, y, a, env), i * dt, x, dt, ACT)
+        out.append(x[0].copy())
+    return np.array(out)
+
+
+def x_rest(d, phi=0.0):
+    x = np.zeros((1, 12))
+    x[0, 2] = d.restoring.down0_m
+    x[0, 3] = phi
+    return x
+
+
+def test_roll_free_decay_period_matches_closed_form():
+    d = bare(damping=False)
+    dt = 0.02
+    tr = integrate(d, x_rest(d, math.radians(2.0)), dt, 12.0)
+    phi = tr[:, 3]
+    t = np.arange(phi.size) * dt
+    up = np.where((phi[:-1] < 0) & (phi[1:] >= 0))[0]
+    tc = t[up] - phi[up] / (phi[up + 1] - phi[up]) * dt  # interpolated zero up-crossings
+    period = float(np.mean(np.diff(tc)))
+    # closed form T = 2 pi sqrt(I_eff / (W GM)); with sway and yaw free the effective roll
+    # inertia is 1 / (M^-1)_44 (the sway-roll added-mass coupling of the keel)
+    i_eff = 1.0 / d.mass.m_inv[3, 3]
+    t_closed = 2 * math.pi * math.sqrt(i_eff / (d.restoring.weight_N * d.restoring.gm_m))
+    assert period == pytest.approx(t_closed, rel=0.01)
+    # and the diagonal-only estimate (Ixx + Kpdot) is within a few per cent of it
+    t_diag = 2 * math.pi * math.sqrt((d.mass.inertia_kgm2[0] + d.mass.m_a[3, 3])
+                                     / (d.mass.mass_kg * G * d.restoring.gm_m))
+    assert abs(t_diag / t_closed - 1) < 0.05
+
+
+def test_rk4_error_shrinks_with_fourth_power_of_dt():
+    # a smooth right-hand side: roll inside the first 1-deg cell of the GZ table (linear, so no
+    # kinks), heave and pitch springs, Coriolis and added-mass terms with surge and yaw
+    d = bare(damping=False)
+    x0 = x_rest(d, math.radians(0.6))
+    x0[0, 2] += 0.02
+    x0[0, 4] = math.radians(0.3)
+    x0[0, 6] = 1.0
+    x0[0, 11] = 0.1
+    ref = integrate(d, x0, 0.005, 4.0)[-1]
+    errs = []
+    for dt in (0.2, 0.1, 0.05):
+        errs.append(np.max(np.abs(integrate(d, x0, dt, 4.0)[-1] - ref)))
+    r1, r2 = errs[0] / errs[1], errs[1] / errs[2]
+    # fourth order: halving dt divides the error by 2^4 = 16
+    assert 12.0 < r1 < 20.0 and 12.0 < r2 < 20.0, errs
+
+
+def test_kinetic_energy_conserved_with_forces_off():
+    d = bare(restoring=False, damping=False)
+    x0 = np.zeros((1, 12))
+    x0[0, 6:12] = [3.0, -0.4, 0.1, 0.3, -0.05, 0.2]
+    tr = integrate(d, x0, 0.01, 10.0)
+    nu = tr[:, 6:12]
+    ke = 0.5 * np.einsum("ti,ij,tj->t", nu, d.mass.m_total, nu)
+    assert np.max(np.abs(ke / ke[0] - 1.0)) < 1e-6
+    assert np.max(np.abs(nu[-1] - nu[0])) > 0.01  # the motion is not trivial
+
+
+def test_total_energy_conserved_with_restoring_roll():
+    import dataclasses
+
+    # the ORC speed-dependent RMV term is not conservative: off here
+    d = dataclasses.replace(bare(damping=False, heave_pitch=False), rm_extra=None, rmv_coef=0.0)
+    x0 = x_rest(d, math.radians(15.0))
+    tr = integrate(d, x0, 0.01, 6.0)
+    nu = tr[:, 6:12]
+    phi = tr[:, 3]
+    grid = np.linspace(0, abs(phi).max() + 1e-3, 2001)
+    gz = d.restoring.gz(grid)
+    pot = d.restoring.weight_N * np.interp(np.abs(phi), grid,
+                                           np.concatenate([[0], np.cumsum(0.5 * (gz[1:] + gz[:-1])
+                                                                          * np.diff(grid))]))
+    ke = 0.5 * np.einsum("ti,ij,tj->t", nu, d.mass.m_total, nu)
+    e = ke + pot
+    assert np.max(np.abs(e - e[0])) / e[0] < 2e-3
+
+
+def test_coriolis_quadratic_form_is_exact():
+    d = full()
+    rng = np.random.default_rng(3)
+    nu = rng.standard_normal((4, 6))
+    nur = rng.standard_normal((4, 6))
+    z = np.concatenate([nu, nur], axis=1)
+    q = (z[:, :, None] * z[:, None, :]).reshape(4, 144) @ d._coriolis_q
+    assert np.allclose(q, coriolis_exact(d, nu, nur), atol=1e-8)
+
+
+def test_rhs_mirror_symmetry_full_model():
+    d = full()
+    env = make_env(WindField(tws_ms=12 * KNOT), 2)
+    x = np.zeros((2, 12))
+    x[0] = [10.0, 5.0, d.restoring.down0_m + 0.01, -0.35, -0.01, 0.2, 3.5, -0.3, 0.05, 0.02,
+            0.01, 0.03]
+    # mirror about the wind axis (TWD = 0): east, phi, psi, v, p, r change sign
+    m = np.array([1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1], float)
+    x[1] = x[0] * m
+    x[1, 5] = 2 * math.pi - x[0, 5]
+    act = {"rudder": np.array([0.05, -0.05]), "tab": np.zeros(2), "flat": np.full(2, 0.9),
+           "reef": np.ones(2), "crew": np.array([1.0, -1.0]), "sheet": np.ones(2),
+           "cant": np.zeros(2), "sail_set": np.zeros(2, dtype=int)}
+    xd = d.rhs(0.0, x, act, env)
+    assert np.allclose(xd[1], xd[0] * m, rtol=1e-9, atol=1e-9)
+
+
+def test_single_boat_fast_path_equals_batched_path():
+    d = full()
+    env = make_env(WindField(tws_ms=12 * KNOT), 1)
+    rng = np.random.default_rng(5)
+    act = {"rudder": np.array([0.07]), "tab": np.zeros(1), "flat": np.array([0.9]),
+           "reef": np.array([0.95]), "crew": np.array([0.8]), "sheet": np.ones(1),
+           "cant": np.zeros(1), "sail_set": np.zeros(1, dtype=int)}
+    for _ in range(4):
+        x = np.zeros((1, 12))
+        x[0, 2] = d.restoring.down0_m + 0.01 * rng.standard_normal()
+        x[0, 3:6] = [-0.35, 0.01, 0.7] + 0.05 * rng.standard_normal(3)
+        x[0, 6:12] = [3.5, -0.3, 0.05, 0.02, 0.01, 0.03] + 0.05 * rng.standard_normal(6)
+        fast = d._rhs1(0.0, x, act, env)
+        tau, parts = d.tau(0.0, x, act, env)
+        slow = d.xdot_from_tau(x, tau, parts["_nu_r"], None, None)
+        assert np.allclose(fast, slow, rtol=1e-12, atol=1e-12)

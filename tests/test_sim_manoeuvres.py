@@ -1,0 +1,96 @@
+"""Gybe, current, prescribed rudder from a recorded log, ensembles, real-time pacing."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from forces.constants import KNOT
+from sim.api import execute, setup_scenario
+from sim.ensemble import run_ensemble
+from sim.scenario import scenario_from_dict
+from yachtsim.cli.main import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def scn(data: dict):
+    base = {"boat": "boats/yd41.toml", "duration_s": 10.0, "dt_s": 0.05}
+    base.update(data)
+    return scenario_from_dict(base, ROOT / "scenarios" / "t.toml")
+
+
+def test_gybe_goes_through_dead_downwind():
+    r = execute(setup_scenario(scn({
+        "duration_s": 25.0, "wind": {"tws_kn": 12.0},
+        "initial": {"twa_deg": "run", "sail_set": "main+asym"},
+        "manoeuvres": [{"type": "gybe", "t_s": 3.0}]})))
+    twa = r.records["twa_deg"][:, 0]
+    assert twa[0] > 140 and twa[-1] < -140
+    assert np.all(np.abs(twa) > 120)  # never near head to wind
+    assert r.records["speed_kn"][:, 0].min() > 0.8 * r.records["speed_kn"][0, 0]
+
+
+def test_boat_at_rest_in_the_water_drifts_with_the_current():
+    r = execute(setup_scenario(scn({
+        "controller": "none", "wind": {"tws_kn": 0.0},
+        "current": {"speed_kn": 1.0, "toward_deg": 90.0},
+        "initial": {"mode": "explicit", "speed_kn": 0.0, "heading_deg": 0.0,
+                    "sail_set": "none"}})))
+    # at rest relative to the water: it moves east with the current and stays (nearly) at zero
+    # speed through the water; only the windage of the hull moving through the calm air acts
+    # (it rolls the boat a little, and the roll couples into sway: a few per cent)
+    assert np.allclose(r.records["ve_ms"][:, 0], 1.0 * KNOT, rtol=0.06)
+    assert np.allclose(r.records["vn_ms"][:, 0], 0.0, atol=0.02)
+    assert r.records["speed_ms"][:, 0].max() < 0.04
+    assert r.records["east_m"][-1, 0] == pytest.approx(10.0 * KNOT, rel=0.04)
+
+
+def test_prescribed_rudder_from_a_csv_log(tmp_path):
+    log = tmp_path / "rudder.csv"
+    log.write_text("t_s,rudder_deg\n0,7\n2,7\n3,-10\n10,-10\n")
+    p = tmp_path / "s.toml"
+    p.write_text(f'boat = "{ROOT / "scenarios/boats/yd41.toml"}"\nduration_s = 8.0\n'
+                 'dt_s = 0.05\ncontroller = "prescribed"\n[wind]\ntws_kn = 12.0\n'
+                 '[initial]\ntwa_deg = 40.0\nsail_set = "main+jib"\n'
+                 f'[prescribed]\nlog = "{log.name}"\n')
+    from sim.scenario import load_scenario
+
+    r = execute(setup_scenario(load_scenario(p)))
+    t = r.records["t_s"][:, 0]
+    rud = r.records["rudder_deg"][:, 0]
+    assert rud[np.searchsorted(t, 7.0)] == pytest.approx(-10.0, abs=0.2)  # rate-limited to it
+    assert r.records["twa_deg"][-1, 0] > 40.0  # bore away (negative rudder on stbd tack)
+
+
+def test_ensemble_members_differ_and_report_per_member():
+    e = run_ensemble(scn({
+        "duration_s": 20.0, "wind": {"tws_kn": 12.0},
+        "initial": {"twa_deg": "beat", "sail_set": "main+jib"},
+        "manoeuvres": [{"type": "tack", "t_s": 3.0}],
+        "ensemble": {"members": 6, "seed": 3, "time_spread_s": [0.0, 4.0],
+                     "turn_rate_deg_s": [6.0, 14.0], "tws_sd_pct": 5.0},
+        "gates": {"head_to_wind": True}}))
+    assert len(e.members) == 6
+    lost = [m["distance_lost_m"] for m in e.members]
+    assert len(set(np.round(lost, 6))) == 6
+    assert all(m["gates"]["head_to_wind"] for m in e.members)
+    assert e.run.records["speed_kn"].shape[1] == 6
+    assert e.boat_seconds_per_s > 0
+
+
+def test_cli_realtime_pacing_and_ensemble_json(tmp_path, capsys):
+    p = tmp_path / "rt.toml"
+    p.write_text('boat = "boats/yd41.toml"\nduration_s = 2.0\ndt_s = 0.05\n[wind]\n'
+                 'tws_kn = 12.0\n[initial]\ntwa_deg = 45.0\nsail_set = "main+jib"\n'
+                 '[ensemble]\nmembers = 3\n[gates]\nspeed_hold_pct = 2.0\n')
+    rc = main(["run", str(p), "--realtime", "10", "--json", "--no-log"])
+    obj = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert obj["members"] == 3 and obj["gates"] == {"speed_hold_pct": True}
+    assert obj["pacing"]["realtime_target"] == 10.0
+    assert obj["pacing"]["overruns"] >= 0
+    assert len(obj["per_member"]["distance_lost_m"]) == 3

@@ -1,0 +1,197 @@
+"""`yachtsim run SCENARIO.toml`: run a 6-DOF simulation scenario, log it, check its gates."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "run", help="run a simulation scenario (6-DOF, RK4) and check its quality gates",
+        description="Run a scenario file (scenarios/*.toml): boat, initial state, wind, "
+        "controller and manoeuvres. Prints a summary (distance, speeds, peak heel, distance "
+        "and time lost against sailing on at polar speed) and the quality gates; exit status "
+        "1 when a gate fails. The log goes to -o FILE.mcap (default "
+        "runs/<scenario>-<UTC time>.mcap).")
+    p.add_argument("scenario", help="scenario TOML file")
+    p.add_argument("-o", "--output", metavar="FILE.mcap", help="MCAP log file")
+    p.add_argument("--rerun", metavar="FILE.rrd", help="also write a rerun recording")
+    p.add_argument("--realtime", metavar="FACTOR", type=float, default=None,
+                   help="pace the run at FACTOR x real time (default: as fast as possible)")
+    p.add_argument("--dt", metavar="S", type=float, default=None,
+                   help="integration step in seconds (default: the scenario's, 0.02)")
+    p.add_argument("--controller", choices=("autopilot", "prescribed", "none"), default=None,
+                   help="override the scenario's controller")
+    p.add_argument("--members", metavar="N", type=int, default=None,
+                   help="ensemble size (default: the scenario's [ensemble] members, or 1)")
+    p.add_argument("--no-log", action="store_true", help="write no log file")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _default_log_path(name: str) -> Path:
+    import datetime as _dt
+
+    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    d = Path("runs")
+    d.mkdir(exist_ok=True)
+    p = d / f"{name}-{stamp}.mcap"
+    i = 1
+    while p.exists():  # never overwrite: two runs in the same second get -1, -2 ...
+        p = d / f"{name}-{stamp}-{i}.mcap"
+        i += 1
+    return p
+
+
+def _progress_printer(enabled: bool):
+    import time
+
+    if not enabled:
+        return None
+    start = time.perf_counter()
+    state = {"shown": False}
+
+    def show(i: int, total: int) -> None:
+        el = time.perf_counter() - start
+        if el < 2.0 and not state["shown"]:
+            return
+        state["shown"] = True
+        frac = i / max(total, 1)
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f} %  {el:6.1f} s")
+        sys.stderr.flush()
+
+    def done() -> None:
+        if state["shown"]:
+            sys.stderr.write("\r" + " " * 60 + "\r")
+            sys.stderr.flush()
+
+    show.done = done  # type: ignore[attr-defined]
+    return show
+
+
+def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from forces.errors import UserError
+    from sim.api import setup_scenario
+    from sim.logging import RunLog
+    from sim.scenario import load_scenario
+    from yachtsim.cli.common import check_output_path, print_json
+
+    if args.dt is not None and not (0.0 < args.dt <= 0.5):
+        raise UserError(f"--dt = {args.dt}: must be greater than 0 and at most 0.5 s")
+    if args.realtime is not None and args.realtime <= 0:
+        raise UserError(f"--realtime = {args.realtime}: must be greater than 0")
+    if args.members is not None and args.members < 1:
+        raise UserError(f"--members = {args.members}: must be at least 1")
+    scn = load_scenario(args.scenario)
+    out_path = None
+    if not args.no_log:
+        out_path = check_output_path(args.output, args.force) if args.output else \
+            _default_log_path(scn.name)
+        if out_path.suffix.lower() != ".mcap":
+            raise UserError(f"{out_path}: -o must name an .mcap file")
+    rrd_path = check_output_path(args.rerun, args.force) if args.rerun else None
+    setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members)
+    progress = _progress_printer(not args.json and sys.stderr.isatty())
+    log = RunLog(setup, out_path, rrd_path) if (out_path or rrd_path) else None
+    try:
+        from sim.api import execute
+
+        result = execute(setup, realtime=args.realtime, progress=progress,
+                         on_sample=log.sample if log else None)
+    finally:
+        if progress is not None:
+            progress.done()
+        if log is not None:
+            log.close()
+    summ = result.summary
+    gates = result.gates
+    n = setup.sim.n
+
+    def scal(v: Any) -> Any:
+        a = np.asarray(v)
+        if a.dtype.kind in "fc":
+            return float(a.reshape(-1)[0]) if a.size == 1 else [float(x) for x in a.reshape(-1)]
+        if a.dtype.kind == "b":
+            return bool(a.reshape(-1)[0]) if a.size == 1 else [bool(x) for x in a.reshape(-1)]
+        return v
+
+    gate_ok = {k: bool(np.all(v)) for k, v in gates.items()}
+    ok = all(gate_ok.values())
+    if args.json:
+        obj: dict[str, Any] = {
+            "scenario": str(scn.path), "name": scn.name, "boat": str(setup.boat.name),
+            "members": n, "dt_s": setup.sim.dt_s,
+            "gates": gate_ok, "passed": ok,
+            "log": str(out_path) if out_path else None,
+            "rerun": str(rrd_path) if rrd_path else None,
+            "pacing": result.pacing,
+        }
+        for k, v in summ.items():
+            if n == 1 or not isinstance(v, np.ndarray):
+                obj[k] = scal(v)
+            elif np.all(np.isnan(np.asarray(v, float))):
+                obj[k] = None
+            else:
+                obj[k] = {"mean": float(np.nanmean(v)), "min": float(np.nanmin(v)),
+                          "max": float(np.nanmax(v))}
+        if n > 1:
+            obj["gates_pass_fraction"] = {k: float(np.mean(v)) for k, v in gates.items()}
+            obj["per_member"] = {k: np.asarray(v).tolist() for k, v in summ.items()
+                                 if isinstance(v, np.ndarray)}
+            obj["per_member"]["gates"] = {k: np.asarray(v).tolist() for k, v in gates.items()}
+        obj["notes"] = list(setup.dyn.notes) + (setup.info.notes if setup.info else [])
+        print_json(obj)
+        return 0 if ok else 1
+    _print_summary(setup, summ, gates, result.pacing, out_path, rrd_path)
+    return 0 if ok else 1
+
+
+def _print_summary(setup, summ, gates, pacing, out_path, rrd_path) -> None:
+    import numpy as np
+
+    n = setup.sim.n
+
+    def f(v: Any, fmt: str = "{:.2f}") -> str:
+        a = np.asarray(v, float).reshape(-1)
+        if a.size == 1:
+            return fmt.format(a[0])
+        return (fmt + " .. " + fmt + " (mean " + fmt + ")").format(np.nanmin(a), np.nanmax(a),
+                                                                   np.nanmean(a))
+
+    scn = setup.scenario
+    print(f"scenario      {scn.name}  ({scn.path})")
+    print(f"boat          {setup.boat.name}   members {n}   dt {setup.sim.dt_s:g} s")
+    if setup.info is not None:
+        print(f"initial state {setup.info.source}: TWA {f(summ['initial_twa_deg'], '{:.1f}')} deg,"
+              f" speed {f(summ['polar_speed_kn'])} kn (VPP {f(summ['vpp_speed_kn'])} kn)")
+    print(f"duration      {summ['duration_s']:.1f} s")
+    print(f"distance      {f(summ['distance_m'], '{:.1f}')} m")
+    print(f"speed         mean {f(summ['mean_speed_kn'])} kn, min {f(summ['min_speed_kn'])} kn,"
+          f" final {f(summ['final_speed_kn'])} kn")
+    print(f"peak heel     {f(summ['peak_heel_deg'], '{:.1f}')} deg   peak rudder "
+          f"{f(summ['peak_rudder_deg'], '{:.1f}')} deg")
+    print(f"lost vs polar {f(summ['distance_lost_m'], '{:.1f}')} m = "
+          f"{f(summ['distance_lost_boat_lengths'])} boat lengths, "
+          f"{f(summ['time_lost_s'], '{:.1f}')} s")
+    if pacing.get("realtime_target"):
+        print(f"real time     x{pacing['realtime_target']:g} target, achieved "
+              f"x{pacing['realtime_factor']:.2f}, {pacing['overruns']} overrun(s), max late "
+              f"{pacing['max_late_s'] * 1000:.1f} ms")
+    if gates:
+        print("gates")
+        for k, v in gates.items():
+            a = np.asarray(v)
+            status = "PASS" if a.all() else "FAIL"
+            extra = f"  ({int(a.sum())}/{a.size} members)" if a.size > 1 else ""
+            print(f"  {status}  {k}{extra}")
+    if out_path:
+        print(f"log           {out_path}")
+    if rrd_path:
+        print(f"rerun         {rrd_path}")
