@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from forces.wind import rotation_body_to_ned
+from forces.wind import rotation_body_to_ned, wrap_angle
 
 __all__ = ["rotation_body_to_ned", "euler_rate_matrix", "eta_dot", "wrap_pi", "wrap_2pi"]
 
@@ -56,10 +56,8 @@ def eta_dot(eta: NDArray, nu: NDArray, rot: NDArray | None = None) -> NDArray:
     return out
 
 
-def wrap_pi(a: NDArray | float) -> NDArray:
-    """Wrap into (-pi, pi]."""
-    a = np.asarray(a, dtype=float)
-    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+wrap_pi = wrap_angle
+"""Wrap into (-pi, pi] (:func:`forces.wind.wrap_angle`)."""
 
 
 def wrap_2pi(a: NDArray | float) -> NDArray:

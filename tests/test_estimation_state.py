@@ -186,13 +186,18 @@ def test_track_made_by_our_simulator_is_recovered():
     from sim.estimation.synthetic import simulated_track
 
     track, tru = simulated_track(seed=2)
-    est = estimate_state(track, origin=(59.47, 24.80))
+    # the instrument leeway calibration of this boat model: the ORC lift-area lines of the
+    # YD-41 give about 7.5 deg at 8 kn and 21 deg heel, K = 7.5 * 8^2 / 21 = 23 (the
+    # estimator's default K = 10 is a typical masthead-instrument value)
+    from sim.estimation.kalman import EstimatorConfig
+
+    est = estimate_state(track, EstimatorConfig(leeway_k=23.0), origin=(59.47, 24.80))
     assert _rms(est.north_m - tru["north_m"]) < 1.0
     assert _rms(est.east_m - tru["east_m"]) < 1.0
     assert math.degrees(_rms(_ang(est.hdg_rad - tru["hdg_rad"]))) < 1.0
     assert math.degrees(_rms(est.yaw_rate_rps - tru["yaw_rate_rps"])) < 1.0
     assert _rms(est.u_mps - tru["stw_mps"]) / KN < 0.1
-    assert math.degrees(_rms(est.beta_rad - tru["beta_rad"])) < 2.0  # truth 4.5 deg rms
+    assert math.degrees(_rms(est.beta_rad - tru["beta_rad"])) < 2.0  # truth 7 deg rms
     assert abs(np.median(est.current_n_mps)) < 0.08 and abs(np.median(est.current_e_mps)) < 0.08
     assert abs(np.mean(est.tws_mps - tru["tws_mps"]) / KN) < 0.7
     assert math.degrees(_rms(_ang(est.twa_rad - tru["twa_rad"]))) < 5.0

@@ -382,7 +382,9 @@ def estimate_state(
     if track.has("awa_rad") and track.has("aws_mps"):
         vb = np.where(np.isfinite(track.stw_mps), track.stw_mps, u)
         lat_v = v if use_water else None
-        tws, twa, twd = true_from_apparent(track.aws_mps, track.awa_rad, vb, psi, lat_v)
+        heel_meas = track.heel_rad if track.has("heel_rad") else None
+        tws, twa, twd = true_from_apparent(track.aws_mps, track.awa_rad, vb, psi, lat_v,
+                                           heel_meas)
         e_tws, e_twa, e_twd = true_wind_errors(track.aws_mps, track.awa_rad, vb, er)
         if not track.has("stw_mps"):
             warnings.append("no boat speed logged: true wind uses the estimated speed "

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from logs.imports.track import KN, Track
-from sim.estimation.true_wind import apparent_from_true, wrap_pi
+from sim.estimation.true_wind import wrap_pi
 
 _D2R = math.pi / 180.0
 
@@ -102,12 +102,12 @@ def kinematic_track(
     vn, ve = wn + cn, we + ce
     north = np.concatenate([[0.0], np.cumsum(0.5 * (vn[1:] + vn[:-1]) * np.diff(t))])
     east = np.concatenate([[0.0], np.cumsum(0.5 * (ve[1:] + ve[:-1]) * np.diff(t))])
-    # apparent wind: true wind (relative to water) plus the boat's water velocity (u, v)
+    # apparent wind: true wind (relative to water) plus the boat's water velocity (u, v),
+    # read by a masthead instrument in the heeled mast plane (cross part x cos heel, ORC 7.2)
     tws = tws_kn * KN
     ax = tws * np.cos(twa) + u
-    ay = tws * np.sin(twa) + v
+    ay = (tws * np.sin(twa) + v) * np.cos(heel)
     aws, awa = np.hypot(ax, ay), wrap_pi(np.arctan2(ay, ax))
-    _ = apparent_from_true  # (the same triangle without leeway)
 
     def nz(scale: float) -> np.ndarray:
         return rng.normal(0.0, scale, t.size) if noise else np.zeros(t.size)

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from forces.wind import apparent_wind_orc, wrap_angle
+
 KN = 1852.0 / 3600.0
 _D2R = math.pi / 180.0
 
@@ -78,28 +80,31 @@ class SensorErrors:
         return self.heel_deg * _D2R
 
 
-def wrap_pi(a: np.ndarray | float) -> np.ndarray:
-    a = np.asarray(a, dtype=float)
-    w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi
-    return np.where(w == -np.pi, np.pi, w)
+wrap_pi = wrap_angle
+"""Wrap into (-pi, pi] (:func:`forces.wind.wrap_angle`)."""
 
 
 def true_from_apparent(
     aws: np.ndarray | float, awa: np.ndarray | float, boat_speed: np.ndarray | float,
     heading: np.ndarray | float | None = None,
     lateral_speed: np.ndarray | float | None = None,
+    heel: np.ndarray | float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """(TWS, TWA, TWD) from AWS [m/s], AWA [rad], boat speed [m/s], heading [rad] (optional).
 
-    ``lateral_speed`` (optional, m/s, + = to starboard) is the body-y velocity through the
-    water (leeway); without it the boat is taken to move along its heading.
+    The wind triangle of :func:`forces.wind.true_wind_from_apparent`: a masthead instrument
+    measures the wind in the heeled mast plane, so with ``heel`` (rad) the cross component is
+    divided by cos(heel) (the inverse of ORC eq. 7.2). ``lateral_speed`` (optional, m/s,
+    + = to starboard) is the horizontal sideways velocity through the water (leeway); without
+    it the boat is taken to move along its heading.
     TWA in (-pi, pi], + = wind from starboard; TWD clockwise from north in [0, 2 pi).
     """
     aws = np.asarray(aws, dtype=float)
     awa = np.asarray(awa, dtype=float)
     vb = np.asarray(boat_speed, dtype=float)
+    heel_rad = 0.0 if heel is None else np.nan_to_num(np.asarray(heel, dtype=float))
     x = aws * np.cos(awa) - vb
-    y = aws * np.sin(awa)
+    y = aws * np.sin(awa) / np.cos(heel_rad)
     if lateral_speed is not None:
         y = y - np.nan_to_num(np.asarray(lateral_speed, dtype=float))
     tws = np.hypot(x, y)
@@ -111,13 +116,10 @@ def true_from_apparent(
 def apparent_from_true(
     tws: np.ndarray | float, twa: np.ndarray | float, boat_speed: np.ndarray | float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(AWS, AWA) from TWS [m/s], TWA [rad], boat speed [m/s] (inverse of the above)."""
-    tws = np.asarray(tws, dtype=float)
-    twa = np.asarray(twa, dtype=float)
-    vb = np.asarray(boat_speed, dtype=float)
-    x = tws * np.cos(twa) + vb
-    y = tws * np.sin(twa)
-    return np.hypot(x, y), wrap_pi(np.arctan2(y, x))
+    """(AWS, AWA) from TWS [m/s], TWA [rad], boat speed [m/s] (the inverse, upright):
+    :func:`forces.wind.apparent_wind_orc` at zero heel."""
+    aws, awa = apparent_wind_orc(tws, twa, boat_speed)
+    return aws, wrap_pi(awa)
 
 
 def true_wind_errors(
