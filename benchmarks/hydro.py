@@ -10,15 +10,12 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import sys
 import time
 from pathlib import Path
 
-# benchmarks/logging.py (another benchmark) would shadow the stdlib module scipy imports
-_HERE = Path(__file__).resolve().parent
-sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
+import numpy as np
 
-import numpy as np  # noqa: E402
+_HERE = Path(__file__).resolve().parent
 
 
 def _time(fn, n: int) -> float:

@@ -5,20 +5,17 @@
 
 from __future__ import annotations
 
-import os
+import argparse
+import json
+import math
 import sys
+import time
+from pathlib import Path
 
-# benchmarks/logging.py (another benchmark) would shadow the stdlib `logging` module that
-# scipy imports: drop this folder from the import path before anything else is imported.
-_HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != _HERE]
+import numpy as np
 
-import argparse  # noqa: E402
-import json  # noqa: E402
-import math  # noqa: E402
-import time  # noqa: E402
-
-import numpy as np  # noqa: E402
+# the project root first: benchmarks/sim.py would otherwise shadow the `sim` package
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sim.estimation import detect_manoeuvres, estimate_state  # noqa: E402
 from sim.estimation.synthetic import kinematic_track  # noqa: E402

@@ -1,0 +1,99 @@
+"""PNG plots of a polar (matplotlib, Agg backend): polar diagram and sail-crossover chart.
+
+Non-converged points are left out of the curves and marked with a red cross.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from vpp.polar import Polar
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def polar_png(p: Polar, path: str | Path) -> Path:
+    """Boat speed vs TWA per TWS (starboard half), beat and run points marked."""
+    from vpp.vmc import splined_speeds
+
+    plt = _plt()
+    fig = plt.figure(figsize=(7, 8))
+    ax = fig.add_subplot(111, projection="polar")
+    ax.set_theta_zero_location("N")
+    ax.set_theta_direction(-1)
+    ax.set_thetamin(0)
+    ax.set_thetamax(180)
+    cmap = plt.get_cmap("viridis")
+    for i, t in enumerate(p.tws_kn):
+        col = cmap(i / max(1, p.tws_kn.size - 1))
+        a, v = splined_speeds(p, float(t))
+        if a.size:
+            ax.plot(np.radians(a), v, color=col, lw=1.5, label=f"{t:g} kn")
+        ok = p.converged[i]
+        ax.plot(np.radians(p.twa_deg[ok]), p.speed_kn[i, ok], "o", ms=3, color=col)
+        bad = ~ok
+        if np.any(bad):
+            ax.plot(np.radians(p.twa_deg[bad]), np.full(bad.sum(), 0.5), "x", color="red")
+        if p.beat_converged[i]:
+            ax.plot(np.radians(p.beat["angle_deg"][i]), p.beat["speed_kn"][i], "^", color=col)
+        if p.run_converged[i]:
+            ax.plot(np.radians(p.run["angle_deg"][i]), p.run["speed_kn"][i], "v", color=col)
+    ax.set_title(f"{p.boat} polar (kn), mode {p.mode}")
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, -0.05), fontsize=8, ncol=2)
+    path = Path(path)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def crossover_png(p: Polar, path: str | Path) -> Path:
+    """Sail-crossover chart: the best sail set over the (TWA, TWS) grid."""
+    plt = _plt()
+    names = list(p.sail_sets) or sorted({s for r in p.sail for s in r if s})
+    idx = {n: k for k, n in enumerate(names)}
+    grid = np.full((p.tws_kn.size, p.twa_deg.size), np.nan)
+    for i in range(p.tws_kn.size):
+        for j in range(p.twa_deg.size):
+            s = p.sail[i][j]
+            if s is not None and p.converged[i, j]:
+                grid[i, j] = idx.get(s, np.nan)
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw={"width_ratios": [3, 2]})
+    cmap = plt.get_cmap("tab10", max(1, len(names)))
+    ax.pcolormesh(np.arange(p.twa_deg.size + 1), np.arange(p.tws_kn.size + 1), grid,
+                  cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5, shading="flat")
+    for i in range(p.tws_kn.size):
+        for j in range(p.twa_deg.size):
+            txt = p.sail[i][j] if p.converged[i, j] and p.sail[i][j] else "nc"
+            ax.text(j + 0.5, i + 0.5, txt.replace("main+", ""), ha="center", va="center",
+                    fontsize=7)
+    ax.set_xticks(np.arange(p.twa_deg.size) + 0.5, [f"{a:g}" for a in p.twa_deg])
+    ax.set_yticks(np.arange(p.tws_kn.size) + 0.5, [f"{t:g}" for t in p.tws_kn])
+    ax.set_xlabel("TWA (deg)")
+    ax.set_ylabel("TWS (kn)")
+    ax.set_title(f"{p.boat}: best sail set per point")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=cmap(k)) for k in range(len(names))]
+    ax2.legend(handles, names, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    # the same choice in apparent-wind coordinates (the usual crossover chart)
+    awa = p.grid.get("awa_deg")
+    aws = p.grid.get("aws_kn")
+    if awa is not None and aws is not None:
+        ok = np.isfinite(grid) & np.isfinite(awa) & np.isfinite(aws)
+        ax2.scatter(np.abs(awa[ok]), aws[ok], c=[cmap(int(k)) for k in grid[ok]], s=40,
+                    edgecolors="k", linewidths=0.3)
+    ax2.set_xlabel("AWA (deg)")
+    ax2.set_ylabel("AWS (kn)")
+    ax2.set_title("best sail set vs apparent wind")
+    ax2.grid(True, alpha=0.3)
+    path = Path(path)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path

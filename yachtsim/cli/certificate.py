@@ -1,0 +1,42 @@
+"""`yachtsim certificate BOAT`: solve the ORC grid and print a text certificate (Tables 8.1-8.3)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "certificate", help="velocity prediction and handicap certificate of a boat",
+        description="Solve the ORC certificate grid (orc mode) and print a text certificate "
+        "laid out like ORC Tables 8.1-8.3: velocities, time allowances, selected courses, "
+        "single-number options, GPH, triple numbers, CDL.")
+    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
+    p.add_argument("--mode", choices=("orc", "balanced"), default="orc")
+    p.add_argument("-o", "--output", metavar="FILE.txt", help="write the certificate to a file")
+    p.add_argument("--json", action="store_true",
+                   help="print {polar, handicap} as one JSON object")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from forces.boat import load_boat
+    from vpp.exports import certificate_text
+    from vpp.grids import solve_polar
+    from vpp.handicap import compute_handicaps
+    from yachtsim.cli.common import check_output_path, print_json, write_text_atomic
+
+    if args.output:
+        check_output_path(args.output, args.force)
+    p = solve_polar(load_boat(args.boat), mode=args.mode)
+    h = compute_handicaps(p)
+    text = certificate_text(p, h)
+    if args.output:
+        write_text_atomic(args.output, text)
+    if args.json:
+        print_json({"polar": p.to_json_dict(), "handicap": h})
+    elif not args.output:
+        sys.stdout.write(text)
+    return 0 if p.n_not_converged == 0 else 1

@@ -1,0 +1,120 @@
+"""`yachtsim polar BOAT`: steady-state VPP polar (ORC grid by default) and its exports."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from yachtsim.cli.common import float_list
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "polar", help="solve the steady-state VPP polar of a boat",
+        description="Solve speed and heel at every (TWS, TWA) of the grid (default: the ORC "
+        "certificate grid plus the optimum beat and run) for every sail set, optimising FLAT, "
+        "REEF and the crew position; print a table, or write JSON / CSV / .pol / a text "
+        "certificate. Points that do not converge are flagged in every output (null / nc / "
+        "empty cell) and make the exit status 1.")
+    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
+    p.add_argument("--tws-kn", type=float_list, default=None, metavar="LIST",
+                   help="true wind speeds in knots (default 6,8,10,12,14,16,20)")
+    p.add_argument("--twa-deg", type=float_list, default=None, metavar="LIST",
+                   help="true wind angles in degrees (default 52,60,75,90,110,120,135,150)")
+    p.add_argument("--mode", choices=("orc", "balanced"), default="orc",
+                   help="orc: drive=drag and heeling=righting moment (ORC 3.1); balanced: also "
+                   "sway and yaw (solves leeway and rudder angle)")
+    p.add_argument("-o", "--output", metavar="FILE",
+                   help="write the polar: .json (ours), .csv, .pol (TWA x TWS table, OpenCPN / "
+                   "Expedition import), .exp.txt (Expedition's TWS rows of TWA/speed pairs), "
+                   ".txt (certificate)")
+    p.add_argument("--orc-data", metavar="FILE.json", help="write the orc-data 'vpp' block")
+    p.add_argument("--plot", metavar="FILE.png", help="write a polar diagram")
+    p.add_argument("--crossover", metavar="FILE.png", help="write the sail-crossover chart")
+    p.add_argument("--rerun", metavar="FILE.rrd", help="write a rerun recording of the polar")
+    p.add_argument("--vmc", type=float_list, default=None, metavar="LIST",
+                   help="also compute the VMC (ORC 7.2.1) to marks at these course angles off "
+                   "the true wind (deg), per TWS, from the splined polar")
+    p.add_argument("--check-optimality", action="store_true",
+                   help="also perturb FLAT/REEF/crew at every optimum and report the gain")
+    p.add_argument("--json", action="store_true", help="print the polar as one JSON object")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(func=run)
+
+
+def _progress(done: int, total: int) -> None:
+    bar = "#" * int(30 * done / total)
+    print(f"\rsolving [{bar:<30}] {done}/{total} TWS", end="" if done < total else "\n",
+          file=sys.stderr, flush=True)
+
+
+def table_text(p: Any) -> str:
+    from vpp.exports import certificate_text
+    from vpp.handicap import compute_handicaps
+
+    text = certificate_text(p, compute_handicaps(p))
+    return text.split("Time Allowances")[0].rstrip() + "\n" + \
+        f"{p.n_not_converged} point(s) not converged; compute {p.compute_s:.3f} s\n"
+
+
+def run(args: argparse.Namespace) -> int:
+    from forces.boat import load_boat
+    from forces.errors import UserError
+    from vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN, solve_polar
+    from yachtsim.cli.common import check_output_path, print_json, write_text_atomic
+
+    outs = [x for x in (args.output, args.orc_data, args.plot, args.crossover, args.rerun) if x]
+    for o in outs:  # fail before solving
+        check_output_path(o, args.force)
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UserError(f"{args.plot}: --plot writes a PNG file (name it .png)")
+    if args.crossover and not args.crossover.lower().endswith(".png"):
+        raise UserError(f"{args.crossover}: --crossover writes a PNG file (name it .png)")
+    boat = load_boat(args.boat)
+    tws = args.tws_kn or DEFAULT_TWS_KN
+    twa = args.twa_deg or DEFAULT_TWA_DEG
+    big = len(tws) * (len(twa) + 2) > 250
+    progress = _progress if (big and sys.stderr.isatty()) else None
+    p = solve_polar(boat, tws, twa, mode=args.mode, check_optimality=args.check_optimality,
+                    progress=progress, chunk_points=200 if progress else 400)
+    if args.vmc:
+        from vpp.vmc import vmc
+
+        p.meta["vmc"] = {f"{t:g}": vmc(p, float(t), args.vmc) for t in p.tws_kn}
+    if args.output:
+        from vpp.exports import write_polar_file
+
+        write_polar_file(p, args.output, force=args.force)
+    if args.orc_data:
+        from vpp.exports import orc_data_vpp
+        from yachtsim.cli.common import to_json_text
+
+        write_text_atomic(args.orc_data, to_json_text({"name": p.boat, "vpp": orc_data_vpp(p)}))
+    if args.plot:
+        from vpp.plots import polar_png
+
+        polar_png(p, args.plot)
+    if args.crossover:
+        from vpp.plots import crossover_png
+
+        crossover_png(p, args.crossover)
+    if args.rerun:
+        from logs.rerun_view import save_polar_rrd
+
+        d = p.to_json_dict()
+        save_polar_rrd(args.rerun, {"tws_kn": d["tws_kn"], "twa_deg": d["twa_deg"],
+                                    "speed_kn": d["speed_kn"], "sail": d["sail"]})
+    if args.json:
+        print_json(p.to_json_dict())
+    elif not args.output:
+        sys.stdout.write(table_text(p))
+        if args.vmc:
+            sys.stdout.write("VMC (kn) to a mark at course angle (deg off the true wind)\n")
+            sys.stdout.write("course".ljust(10) + "".join(f"{t:>8g}" for t in p.tws_kn)
+                             + "  (TWS kn)\n")
+            for k, a in enumerate(args.vmc):
+                vals = [p.meta["vmc"][f"{t:g}"]["vmc_kn"][k] for t in p.tws_kn]
+                sys.stdout.write(f"{a:<10g}" + "".join(
+                    f"{v:8.2f}" if v == v else "      nc" for v in vals) + "\n")
+    return 0 if p.n_not_converged == 0 else 1
