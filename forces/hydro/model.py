@@ -298,6 +298,16 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
         e_count.append(count)
         return len(e_root) - 1
 
+    def add_fin_strips(st: viscous.FoilStrips, tc: float, group: int, ei: int,
+                       canoe_friction: bool = False) -> None:
+        """The 5 horizontal strips of a fin (ORC 6.1.2) as drag elements of element ``ei``."""
+        chords.append(st.chord_m)
+        kfs.append(viscous.form_factor_fin(np.full(5, tc)))
+        wets.append(st.wetted_m2)
+        groups.append(np.full(5, group))
+        canoe_cf.append(np.full(5, canoe_friction))
+        elems.append(np.full(5, ei))
+
     if k is not None:
         st = viscous.foil_strips(k.root_chord_m, k.tip_chord_m, k.span_m, k.thickness_ratio)
         keel_area = st.planform_m2
@@ -305,12 +315,7 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
         keel_span = k.span_m
         long_keel = st.chord_m[0] > 0.65 * lsm1
         ei = add_elem(hp.tc_m, 0.0, cant, k.span_m, 1)
-        chords.append(st.chord_m)
-        kfs.append(viscous.form_factor_fin(np.full(5, k.thickness_ratio)))
-        wets.append(st.wetted_m2)
-        groups.append(np.full(5, G_KEEL))
-        canoe_cf.append(np.full(5, long_keel))
-        elems.append(np.full(5, ei))
+        add_fin_strips(st, k.thickness_ratio, G_KEEL, ei, long_keel)
         if long_keel:
             notes.append("keel: top strip longer than 65 % LSM1: canoe-body friction (ORC 6.1.2)")
         has_bulb = k.bulb_length_m > 0 and k.bulb_width_m > 0 and k.bulb_height_m > 0
@@ -359,12 +364,7 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
             depth = -_foil_root_z(r, hp, "rudder")
             ei = add_elem(depth, side * r.lateral_offset_m,
                           side * math.radians(r.inclination_deg), r.span_m, 1)
-            chords.append(st.chord_m)
-            kfs.append(viscous.form_factor_fin(np.full(5, r.thickness_ratio)))
-            wets.append(st.wetted_m2)
-            groups.append(np.full(5, G_RUDDER))
-            canoe_cf.append(np.zeros(5, bool))
-            elems.append(np.full(5, ei))
+            add_fin_strips(st, r.thickness_ratio, G_RUDDER, ei)
         ar_r = 2.0 * r.span_m**2 / st.planform_m2
         # ORC: rudder lift area grows with heel; for twin rudders one blade (the leeward) works
         slope_rud += induced.lift_slope(ar_r, math.radians(r.sweep_deg)) * st.planform_m2
@@ -384,12 +384,7 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
             count = 1 if side >= 0 else 0  # ORC view: the leeward board only
             ei = add_elem(-_foil_root_z(cb, hp, "board"), side * cb.lateral_offset_m,
                           side * math.radians(cb.inclination_deg), cb.span_m, count)
-            chords.append(st.chord_m)
-            kfs.append(viscous.form_factor_fin(np.full(5, cb.thickness_ratio)))
-            wets.append(st.wetted_m2)
-            groups.append(np.full(5, G_BOARD))
-            canoe_cf.append(np.zeros(5, bool))
-            elems.append(np.full(5, ei))
+            add_fin_strips(st, cb.thickness_ratio, G_BOARD, ei)
         ar_b = 2.0 * cb.span_m**2 / st.planform_m2
         slope_board = induced.lift_slope(ar_b, math.radians(cb.sweep_deg)) * st.planform_m2
     cat = lambda xs, dt=float: np.concatenate(xs).astype(dt) if xs else np.zeros(0, dt)  # noqa: E731
