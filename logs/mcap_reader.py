@@ -338,7 +338,9 @@ def read_run(path: str | os.PathLike[str]) -> RunData:
             sname = sch.name if sch is not None else ""
             try:
                 dec = _decoder(sch, enc)
-            except Exception:
+            except ImportError:  # a missing dependency is a defect, not a foreign channel
+                raise
+            except Exception:  # a foreign channel whose schema we cannot decode: skipped
                 dec = None
             channels[cid] = (topic, sname, dec, enc)
         elif kind == "d":
