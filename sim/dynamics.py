@@ -69,7 +69,12 @@ class Env:
 
     @property
     def has_current(self) -> bool:
-        return bool(np.any(self.current_ned_ms))
+        c = self.current_ned_ms
+        memo = self.__dict__.get("_has_current")
+        if memo is None or memo[0] is not c:  # re-evaluated when the array is replaced
+            memo = (c, bool(np.any(c)))
+            self.__dict__["_has_current"] = memo
+        return memo[1]
 
     def wind_at(self, t: float) -> tuple[NDArray, NDArray]:
         if self.wind is None:

@@ -1034,16 +1034,21 @@ def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox
     frx, fry = -kk * uhx, -kk * uhy
     F = np.array([fxs + frx, fys + fry, fzs]).reshape(shape + (3,))
     M = np.array([mxs - hz * fry, mys + hz * frx, mzs + hx * fry]).reshape(shape + (3,))
-    full = shape
+    if shape == ():  # numpy scalars: np.full costs ~1 us each on this per-step path
+        def full(val: float) -> np.ndarray:
+            return np.float64(val)  # type: ignore[return-value]
+    else:
+        def full(val: float) -> np.ndarray:
+            return np.full(shape, val)
     parts = {
-        "leeway_rad": np.full(full, math.atan2(v, u)),
-        "clr_x_m": np.full(full, yx / ysum if abs(ysum) > 1e-6 else np.nan),
-        "lift_hull_keel_N": np.full(full, ysum),
-        "rudder_alpha_rad": np.full(full, r_alpha),
-        "rudder_lift_N": np.full(full, rl),
-        "rudder_drag_N": np.full(full, rd),
-        "resistance_N": np.full(full, res),
-        "induced_N": np.full(full, ind),
+        "leeway_rad": full(math.atan2(v, u)),
+        "clr_x_m": full(yx / ysum if abs(ysum) > 1e-6 else np.nan),
+        "lift_hull_keel_N": full(ysum),
+        "rudder_alpha_rad": full(r_alpha),
+        "rudder_lift_N": full(rl),
+        "rudder_drag_N": full(rd),
+        "resistance_N": full(res),
+        "induced_N": full(ind),
     }
     return F, M, parts
 
