@@ -26,9 +26,58 @@ CONTROL_KEYS = ("rudder_deg", "rudder_cmd_deg", "tab_deg", "flat", "reef", "crew
                 "sail_set")
 
 
+def boat_meshes(setup) -> list[Any]:
+    """Meshes of the simulated boat in body axes (origin at the CG): hull, keel, bulb and
+    rudder from :func:`forces.lines.hull_mesh` (the offsets file, or the parametric hull of
+    the main dimensions), the rudder pivoting about its stock, and the main and headsail as
+    triangles from the rig measurements, pivoting about the mast and the stem."""
+    from forces.lines import hull_mesh
+    from logs.meshes import Mesh, boatfile_to_body, sail_mesh
+
+    boat = setup.dyn.boat
+    hp = setup.dyn.hp
+    xg, zg = setup.dyn.mass.x_cg_m, setup.dyn.mass.z_cg_m
+    colours = {"hull": (0.92, 0.92, 0.95, 1.0), "keel": (0.25, 0.25, 0.3, 1.0),
+               "bulb": (0.2, 0.2, 0.25, 1.0), "rudder": (0.3, 0.3, 0.35, 1.0)}
+    out: list[Any] = []
+    for name, v, t in hull_mesh(boat):
+        pivot = None
+        if name == "rudder" and boat.rudder is not None:
+            r = boat.rudder
+            x_le = r.x_root_le_m if r.x_root_le_m is not None else 0.95 * hp.lwl_m
+            pivot = (xg - (x_le + 0.25 * r.root_chord_m), 0.0, zg)
+        out.append(Mesh(name, boatfile_to_body(v, xg, zg), np.asarray(t),
+                        colours.get(name, (0.5, 0.5, 0.5, 1.0)), pivot))
+    rig = boat.rig
+    if rig is not None:
+        x_bow = -0.6 * max(hp.loa_m - hp.lwl_m, 0.0)
+        x_mast = rig.x_mast_m if rig.x_mast_m is not None else x_bow + rig.j_m
+        z_boom = rig.hbi_m + rig.bas_m
+
+        def body(x: float, z: float) -> tuple[float, float, float]:
+            return (xg - x, 0.0, zg - z)
+
+        out.append(sail_mesh("main", body(x_mast, z_boom), body(x_mast, z_boom + rig.p_m),
+                             body(x_mast + rig.e_m, z_boom)))
+        if boat.headsails:
+            lpg = max(h.hlp_m for h in boat.headsails)
+            out.append(sail_mesh("jib", body(x_bow, rig.hbi_m), body(x_mast, rig.hbi_m + rig.i_m),
+                                 body(x_bow + 1.1 * lpg, rig.hbi_m + 0.3),
+                                 rgba=(0.95, 0.95, 0.8, 0.85)))
+    return out
+
+
+def sheet_angles_rad(awa_deg: float) -> tuple[float, float]:
+    """(boom, jib) angles for the views: sheeted to leeward at about half the apparent wind
+    angle less 15 deg (a display convention, not a force-model input), + = to port."""
+    side = 1.0 if awa_deg >= 0.0 else -1.0
+    boom = min(max(0.5 * (abs(awa_deg) - 15.0), 0.0), 85.0) * DEG
+    return side * boom, side * 0.7 * boom
+
+
 class RunLog:
     def __init__(self, setup, mcap_path: Path | None, rrd_path: Path | None,
-                 forces: bool | None = None) -> None:
+                 forces: bool | None = None, spawn: bool = False) -> None:
         self.setup = setup
         self.mcap_path = Path(mcap_path) if mcap_path else None
         self.rrd_path = Path(rrd_path) if rrd_path else None
@@ -49,15 +98,16 @@ class RunLog:
                 "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
                 "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
                 "members": str(n), "yachtsim_version": __version__}}, overwrite=True)
-            try:
-                from logs.meshes import demo_boat_meshes
+        self.meshes = boat_meshes(setup)
+        if self.writer is not None:
+            for name in self.names:
+                self.writer.write_scene(name, 0.0, self.meshes)
+        self.live = None
+        if spawn:
+            from logs.rerun_view import LiveView
 
-                hp = setup.dyn.hp
-                meshes = demo_boat_meshes(hp.lwl_m, hp.bwl_m, hp.draft_max_m)
-                for name in self.names:
-                    self.writer.write_scene(name, 0.0, meshes)
-            except (ImportError, TypeError, ValueError):
-                pass
+            self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
+                                 spawn=True)
 
     def sample(self, sim) -> None:
         obs = sim.observe()
@@ -72,21 +122,27 @@ class RunLog:
             pose = (state["north_m"], state["east_m"], state["down_m"],
                     state["heel_deg"] * DEG, state["pitch_deg"] * DEG,
                     state["heading_deg"] * DEG)
+            boom, jib = sheet_angles_rad(state["awa_deg"])
+            parts = {"rudder": -controls["rudder_deg"] * DEG, "main": boom, "jib": jib}
             if self.writer is not None:
                 self.writer.write_step(name, t, state=state, controls=controls, forces=forces,
-                                       wind=wind, pose=pose,
-                                       parts={"rudder": -controls["rudder_deg"] * DEG})
+                                       wind=wind, pose=pose, parts=parts)
+            if self.live is not None:
+                self.live.log_step(name, t, state, pose=pose, forces=forces, parts=parts)
             if self.rrd_path is not None:
                 row = {"t_s": t, "boat": name, **state}
                 row.update({f"controls.{k}": v for k, v in controls.items()})
                 row.update({f"forces.{k}": v for k, v in forces.items()})
                 row.update({"pose.north_m": pose[0], "pose.east_m": pose[1],
                             "pose.down_m": pose[2], "pose.roll_rad": pose[3],
-                            "pose.pitch_rad": pose[4], "pose.yaw_rad": pose[5],
-                            "parts.rudder": -controls["rudder_deg"] * DEG})
+                            "pose.pitch_rad": pose[4], "pose.yaw_rad": pose[5]})
+                row.update({f"parts.{k}": v for k, v in parts.items()})
                 self.rows.append(row)
 
     def close(self) -> None:
+        if self.live is not None:
+            self.live.close()
+            self.live = None
         if self.writer is not None:
             self.writer.close()
             self.writer = None
@@ -101,6 +157,6 @@ class RunLog:
                 keys = [k for k in rows[0] if k != "boat"]
                 tracks[name] = {k: np.array([r[k] for r in rows], float) for k in keys}
             tmp = self.rrd_path.with_name(f".{self.rrd_path.name}.{os.getpid()}.part")
-            save_run_rrd(tmp, tracks)
+            save_run_rrd(tmp, tracks, meshes={n: self.meshes for n in self.names})
             os.replace(tmp, self.rrd_path)
             self.rows = []

@@ -19,6 +19,9 @@ def register(sub: Any) -> None:
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("-o", "--output", metavar="FILE.mcap", help="MCAP log file")
     p.add_argument("--rerun", metavar="FILE.rrd", help="also write a rerun recording")
+    p.add_argument("--spawn", action="store_true",
+                   help="show the run live in a rerun viewer (never blocks the simulation; "
+                   "without a display the viewer is skipped)")
     p.add_argument("--realtime", metavar="FACTOR", type=float, default=None,
                    help="pace the run at FACTOR x real time (default: as fast as possible)")
     p.add_argument("--dt", metavar="S", type=float, default=None,
@@ -99,7 +102,8 @@ def run(args: argparse.Namespace) -> int:
     rrd_path = check_output_path(args.rerun, args.force) if args.rerun else None
     setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members)
     progress = _progress_printer(not args.json and sys.stderr.isatty())
-    log = RunLog(setup, out_path, rrd_path) if (out_path or rrd_path) else None
+    log = RunLog(setup, out_path, rrd_path, spawn=args.spawn) \
+        if (out_path or rrd_path or args.spawn) else None
     try:
         from sim.api import execute
 
