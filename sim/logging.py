@@ -18,6 +18,10 @@ from forces.constants import DEG
 
 MAX_LOGGED = 10
 
+DEFAULT_ORIGIN_DEG = (59.47, 24.80)
+"""Geographic origin of the local NED frame when a scenario gives none ([outputs]
+origin_lat_deg / origin_lon_deg): Tallinn Bay, where the shipped real race logs were sailed."""
+
 STATE_KEYS = ("speed_kn", "sog_kn", "heel_deg", "pitch_deg", "heading_deg", "cog_deg",
               "leeway_deg", "twa_deg", "tws_kn", "awa_deg", "aws_kn", "vmg_kn", "rudder_deg",
               "yaw_rate_deg_s", "roll_rate_deg_s", "north_m", "east_m", "down_m", "u_ms",
@@ -88,13 +92,23 @@ class RunLog:
         self.writer = None
         self.tmp = None
         self.rows: list[dict[str, Any]] = []
+        lat = float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0]))
+        lon = float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1]))
+        if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 360.0):
+            from forces.errors import UserError
+
+            raise UserError(f"{setup.scenario.path}: outputs.origin_lat_deg/origin_lon_deg = "
+                            f"{lat:g}, {lon:g}: latitude must lie in -90..90 deg and longitude "
+                            "in -180..360 deg")
+        self.origin = (lat, lon)
         if self.mcap_path is not None:
             from logs.mcap_writer import RunWriter
             from yachtsim import __version__
 
             self.tmp = self.mcap_path.with_name(f".{self.mcap_path.name}.{os.getpid()}.part")
             scn = setup.scenario
-            self.writer = RunWriter(self.tmp, metadata={"run": {
+            self.writer = RunWriter(self.tmp, origin_lat_deg=lat, origin_lon_deg=lon,
+                                    metadata={"run": {
                 "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
                 "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
                 "members": str(n), "yachtsim_version": __version__}}, overwrite=True)
@@ -107,7 +121,7 @@ class RunLog:
             from logs.rerun_view import LiveView
 
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
-                                 spawn=True)
+                                 spawn=True, origin_lat_deg=lat, origin_lon_deg=lon)
 
     def sample(self, sim) -> None:
         obs = sim.observe()
@@ -157,6 +171,7 @@ class RunLog:
                 keys = [k for k in rows[0] if k != "boat"]
                 tracks[name] = {k: np.array([r[k] for r in rows], float) for k in keys}
             tmp = self.rrd_path.with_name(f".{self.rrd_path.name}.{os.getpid()}.part")
-            save_run_rrd(tmp, tracks, meshes={n: self.meshes for n in self.names})
+            save_run_rrd(tmp, tracks, meshes={n: self.meshes for n in self.names},
+                         origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1])
             os.replace(tmp, self.rrd_path)
             self.rows = []

@@ -67,7 +67,7 @@ SCHEMA: dict[str, Any] = {
         "min_speed_below_kn": NONNEG, "final_speed_below_kn": NONNEG,
         "twa_range_deg": PAIR, "distance_lost_max_m": NONNEG, "mean_speed_min_kn": NONNEG,
     },
-    "outputs": {"rate_hz": POS, "forces": BOOL},
+    "outputs": {"rate_hz": POS, "forces": BOOL, "origin_lat_deg": NUM, "origin_lon_deg": NUM},
     "dynamics": {"munk": BOOL, "heave_pitch": BOOL, "flog_cd": NONNEG},
     "ensemble": {"members": INT, "seed": INT, "time_spread_s": PAIR, "turn_rate_deg_s": PAIR,
                  "tws_sd_pct": NONNEG, "twd_sd_deg": NONNEG, "twa_sd_deg": NONNEG},
