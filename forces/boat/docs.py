@@ -46,8 +46,11 @@ def field_tables() -> str:
             meta = f.metadata
             if f.name == "source_file":
                 continue
-            if not meta:  # a sub-table
-                out.append(f"| `{f.name}` | | {_default(f)} | a table (see its section) |")
+            if not meta:  # a sub-table, or an array of tables
+                many = f.default == ()
+                d = "none" if (f.default is None or many) else "defaults"
+                what = "an array of tables" if many else "a table"
+                out.append(f"| `{f.name}` | | {d} | {what} (see its section) |")
                 continue
             rng = []
             if meta.get("min") is not None:
