@@ -324,6 +324,12 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
     """Build boat, dynamics, environment, initial state and controllers from a scenario."""
     if not isinstance(scn, Scenario):
         scn = load_scenario(scn)
+    if (controller or scn.controller) == "prescribed":
+        pr = scn.section("prescribed")
+        if "rudder_deg" not in pr and "log" not in pr:
+            raise UserError(f"{scn.path}: prescribed is missing: controller 'prescribed' needs "
+                            "[prescribed] rudder_deg = [[t_s, deg], ...] or log = FILE "
+                            "(this scenario has none; use --controller autopilot)")
     boat = load_boat(scn.boat_path)
     dsec = scn.section("dynamics")
     opts = DynOptions(munk=bool(dsec.get("munk", True)),
@@ -574,7 +580,15 @@ def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=No
     for i in range(steps):
         if on_sample is not None and i % every == 0:
             on_sample(sim)
-        sim.step()
+        try:
+            sim.step()
+            ok = bool(np.isfinite(sim.state.nu).all())
+        except (OverflowError, FloatingPointError, ValueError):
+            ok = False
+        if not ok:
+            raise UserError(f"{setup.scenario.path}: dt_s = {sim.dt_s:g}: the simulation "
+                            f"diverged at t = {sim.t_s:.2f} s; use a smaller step (default "
+                            "0.02 s) or check the scenario's boat and manoeuvres")
         if pacer is not None:
             pacer.wait(i + 1)
         if progress is not None and i % 50 == 0:

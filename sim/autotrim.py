@@ -16,6 +16,9 @@ from numpy.typing import NDArray
 
 from forces.constants import DEG
 
+CREW_IN_AWA_RAD = 10.0 * DEG
+"""Below this apparent wind angle (head to wind in a tack) the crew comes in to the centreline."""
+
 
 @dataclass(frozen=True)
 class TrimTable:
@@ -59,7 +62,12 @@ def trim_table_from_points(awa_rad, flat, reef, crew, source: str) -> TrimTable:
     o = np.argsort(a[ok])
     a = a[ok][o]
     f, r, c = (np.asarray(v, dtype=float)[ok][o] for v in (flat, reef, crew))
-    # extend to 0 and pi with the end values
-    a = np.concatenate([[0.0], a, [np.pi]])
-    f, r, c = (np.concatenate([[v[0]], v, [v[-1]]]) for v in (f, r, c))
+    # extend to 0 and pi with the end values, except the crew: it is on the centreline head
+    # to wind (0 at AWA 0, back on the rail at CREW_IN_AWA_RAD), so in a tack it crosses
+    # while the boat turns instead of staying on the old rail until the AWA changes sign
+    # (a sportboat, whose stability is mostly crew, heeled 41 deg on the new tack before)
+    a0 = [CREW_IN_AWA_RAD] if a[0] > CREW_IN_AWA_RAD else []
+    a = np.concatenate([[0.0], a0, a, [np.pi]])
+    f, r = (np.concatenate([[v[0]], [v[0]] * len(a0), v, [v[-1]]]) for v in (f, r))
+    c = np.concatenate([[0.0], [c[0]] * len(a0), c, [c[-1]]])
     return TrimTable(awa_rad=a, flat=f, reef=r, crew=c, source=source)

@@ -197,11 +197,65 @@ def validate(data: dict[str, Any], file: str) -> list[str]:
         if not isinstance(pr, dict) or ("rudder_deg" not in pr and "log" not in pr):
             problems.append(f"{file}: prescribed is missing: controller = 'prescribed' needs "
                             "[prescribed] rudder_deg = [[t_s, deg], ...] or log = FILE")
+    if not problems:
+        _check_ranges(data, problems, file)
     g = data.get("gates", {})
     if isinstance(g, dict) and ("speed_recovered_pct" in g) != ("speed_recovered_within_s" in g):
         problems.append(f"{file}: gates.speed_recovered_pct: needs gates.speed_recovered_within_s"
                         " too (and the reverse)")
     return problems
+
+
+MAX_DT_S = 0.2  # as `yachtsim run --dt`: RK4 on the fastest modes (roll ~2 s) needs small steps
+
+
+def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
+    """Checks across keys and physical ranges (run only once every value has its type)."""
+    dur = data.get("duration_s")
+    dt = data.get("dt_s")
+    if dt is not None and dt > MAX_DT_S:
+        problems.append(f"{file}: dt_s = {dt!r}: must be at most {MAX_DT_S} s (0.02 is the "
+                        "default)")
+    elif dt is not None and dur is not None and dt > dur:
+        problems.append(f"{file}: dt_s = {dt!r}: must not exceed duration_s = {dur!r}")
+    man = data.get("manoeuvres", [])
+    last = -math.inf
+    for i, item in enumerate(man if isinstance(man, list) else []):
+        t = item.get("t_s") if isinstance(item, dict) else None
+        if not isinstance(t, int | float) or isinstance(t, bool):
+            continue
+        if t < last:
+            problems.append(f"{file}: manoeuvres[{i}].t_s = {t!r}: manoeuvres must be listed in "
+                            f"time order (the one before is at {last!r} s)")
+        if dur is not None and t > dur:
+            problems.append(f"{file}: manoeuvres[{i}].t_s = {t!r}: after the end of the run "
+                            f"(duration_s = {dur!r})")
+        last = max(last, t)
+    ranges = {"initial": {"flat": (0.0, 1.0), "reef": (0.0, 1.0), "crew": (-1.0, 1.0),
+                          "sheet": (0.0, 1.0), "twa_deg": (-180.0, 180.0)},
+              "trim": {"flat": (0.0, 1.0), "reef": (0.0, 1.0), "crew": (-1.0, 1.0)},
+              "gates": {"speed_recovered_pct": (0.0, 100.0), "peak_heel_max_deg": (0.0, 180.0)}}
+    for sec, keys in ranges.items():
+        d = data.get(sec, {})
+        for k, (lo, hi) in keys.items():
+            v = d.get(k) if isinstance(d, dict) else None
+            if isinstance(v, int | float) and not isinstance(v, bool) and not lo <= v <= hi:
+                problems.append(f"{file}: {sec}.{k} = {v!r}: must be between {lo:g} and {hi:g}")
+    members = data.get("ensemble", {}).get("members")
+    if members is not None and members < 1:
+        problems.append(f"{file}: ensemble.members = {members!r}: must be at least 1")
+    for sec, key in (("ensemble", "time_spread_s"), ("ensemble", "turn_rate_deg_s")):
+        pr = data.get(sec, {}).get(key)
+        if pr is not None and pr[0] > pr[1]:
+            problems.append(f"{file}: {sec}.{key} = {pr!r}: must be [lo, hi] with lo <= hi")
+    tr = data.get("gates", {}).get("twa_range_deg")
+    if tr is not None and not (0 <= tr[0] < tr[1] <= 180):
+        problems.append(f"{file}: gates.twa_range_deg = {tr!r}: must be [lo, hi] with "
+                        "0 <= lo < hi <= 180")
+    ini = data.get("initial", {})
+    if ini.get("mode", "steady") == "steady" and data.get("wind", {}).get("tws_kn", 1.0) == 0:
+        problems.append(f"{file}: initial.mode = 'steady' with wind.tws_kn = 0: there is no "
+                        "steady sailing state without wind; use mode = 'explicit' or 'rest'")
 
 
 def _check_tables(path: str, value: Any, keys: dict[str, Any], problems: list[str],

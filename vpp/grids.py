@@ -329,10 +329,15 @@ def _check_grid(tws_kn: Arr, twa_deg: Arr) -> None:
     if tws_kn.size == 0 or not np.all(np.isfinite(tws_kn)) or np.any(tws_kn <= 0) \
             or np.any(tws_kn > 60):
         problems.append(f"--tws-kn = {tws_kn.tolist()}: true wind speeds must be in (0, 60] kn")
-    if twa_deg.size == 0 or not np.all(np.isfinite(twa_deg)) or np.any(np.abs(twa_deg) < 20) \
-            or np.any(np.abs(twa_deg) > 180):
+    if twa_deg.size == 0 or not np.all(np.isfinite(twa_deg)) or np.any(twa_deg < 20) \
+            or np.any(twa_deg > 180):
         problems.append(f"--twa-deg = {twa_deg.tolist()}: true wind angles must be "
                         "between 20 and 180 deg")
+    if not problems:
+        for name, a in (("--tws-kn", tws_kn), ("--twa-deg", twa_deg)):
+            if np.any(np.diff(a) <= 0):
+                problems.append(f"{name} = {a.tolist()}: give the values in increasing order, "
+                                "each once")
     if problems:
         raise UserError(*problems)
 
@@ -383,7 +388,9 @@ def _to_polar(model: VPPModel, parts: list[PointResults], tws_kn: Arr, twa_deg: 
         d = {k: conv_rows[k][:, col] for k in ("angle_deg", "speed_kn", "heel_deg",
                                                 "leeway_deg", "rudder_deg", "flat", "reef",
                                                 "crew", "aws_kn", "awa_deg", "residual_rel")}
-        d["vmg_kn"] = np.abs(d["speed_kn"] * np.cos(d["angle_deg"] * DEG))
+        # balanced: the angle is from the heading, the track is `leeway` further off the wind
+        track = d["angle_deg"] + (np.nan_to_num(d["leeway_deg"]) if mode != "orc" else 0.0)
+        d["vmg_kn"] = np.abs(d["speed_kn"] * np.cos(track * DEG))
         if mode == "orc":
             d.pop("rudder_deg")
         vmg[name] = d

@@ -35,7 +35,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from forces.constants import DEG
-from vpp.equilibrium import CONVERGED, SKIPPED, Equilibrium, Solution, speed_ms
+from vpp.equilibrium import (
+    CONVERGED,
+    SKIPPED,
+    Equilibrium,
+    Solution,
+    leeway_from_body,
+    speed_ms,
+)
 
 Arr = NDArray[np.float64]
 
@@ -64,8 +71,14 @@ class OptResult:
 
 
 def objective(mode: str, x: Arr, c: Arr, kind: NDArray[np.int64]) -> Arr:
+    """Speed, or VMG along the true wind. In orc mode the TWA is measured from the track; in
+    balanced mode from the heading, so the track is ``|TWA| + leeway`` off the wind (leeway to
+    leeward from the body velocities) and the VMG is ``V cos(|TWA| + leeway)``."""
     v = speed_ms(mode, x)
-    cosa = np.cos(np.abs(c[:, 3]))
+    track = np.abs(c[:, 3])
+    if mode != "orc":
+        track = track + leeway_from_body(x, c[:, 3])
+    cosa = np.cos(track)
     return np.where(kind == OBJ_SPEED, v, np.where(kind == OBJ_VMG_UP, v * cosa, -v * cosa))
 
 

@@ -21,6 +21,17 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, path: str | Path) -> Path:  # noqa: ANN001
+    """PNG to a temporary name, then renamed: an interrupted run leaves no half file."""
+    from yachtsim.cli.common import write_atomic
+
+    try:
+        return write_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=110,
+                                                          bbox_inches="tight"))
+    finally:
+        plt.close(fig)
+
+
 def polar_png(p: Polar, path: str | Path) -> Path:
     """Boat speed vs TWA per TWS (starboard half), beat and run points marked."""
     from vpp.vmc import splined_speeds
@@ -49,10 +60,7 @@ def polar_png(p: Polar, path: str | Path) -> Path:
             ax.plot(np.radians(p.run["angle_deg"][i]), p.run["speed_kn"][i], "v", color=col)
     ax.set_title(f"{p.boat} polar (kn), mode {p.mode}")
     ax.legend(loc="lower left", bbox_to_anchor=(0.0, -0.05), fontsize=8, ncol=2)
-    path = Path(path)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def crossover_png(p: Polar, path: str | Path) -> Path:
@@ -93,7 +101,4 @@ def crossover_png(p: Polar, path: str | Path) -> Path:
     ax2.set_ylabel("AWS (kn)")
     ax2.set_title("best sail set vs apparent wind")
     ax2.grid(True, alpha=0.3)
-    path = Path(path)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)

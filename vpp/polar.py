@@ -128,28 +128,47 @@ class Polar:
                 problems.append(f"{source}: {k}: missing (a yachtsim polar JSON needs it)")
         if problems:
             raise UserError(*problems)
-        try:
-            tws = np.array(d["tws_kn"], dtype=float)
-            twa = np.array(d["twa_deg"], dtype=float)
-            nt, na = tws.size, twa.size
+        def arr(key: str) -> Arr:
+            try:
+                return np.array(_nan(d[key]), dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise UserError(f"{source}: {key}: not a list of numbers ({exc})") from None
 
-            def g(key: str) -> Arr:
-                a = np.array(_nan(d[key]), dtype=float)
-                if a.shape != (nt, na):
-                    raise UserError(f"{source}: {key}: shape {a.shape}, expected a list of "
-                                    f"{nt} lists (one per TWS) of {na} values (one per TWA)")
-                return a
+        tws = arr("tws_kn")
+        twa = arr("twa_deg")
+        if tws.ndim != 1 or tws.size == 0 or not np.all(np.isfinite(tws) & (tws > 0)) \
+                or np.any(np.diff(tws) <= 0):
+            raise UserError(f"{source}: tws_kn = {d['tws_kn']}: expected a list of increasing "
+                            "wind speeds > 0 kn")
+        if twa.ndim != 1 or twa.size == 0 or not np.all(np.isfinite(twa) & (twa > 0)
+                                                        & (twa <= 180)) \
+                or np.any(np.diff(twa) <= 0):
+            raise UserError(f"{source}: twa_deg = {d['twa_deg']}: expected a list of increasing "
+                            "angles in (0, 180] deg")
+        nt, na = tws.size, twa.size
 
-            def v(key: str) -> Arr:
-                a = np.array(_nan(d[key]), dtype=float)
-                if a.shape != (nt,):
-                    raise UserError(f"{source}: {key}: expected a list of {nt} values (one "
-                                    "per TWS)")
-                return a
+        def g(key: str) -> Arr:
+            a = arr(key)
+            if a.shape != (nt, na):
+                raise UserError(f"{source}: {key}: shape {a.shape}, expected a list of "
+                                f"{nt} lists (one per TWS) of {na} values (one per TWA)")
+            return a
 
-            grid = {k: g(k) for k in GRID_KEYS if k in d}
-        except (TypeError, ValueError) as exc:
-            raise UserError(f"{source}: not a valid yachtsim polar: {exc}") from None
+        def v(key: str) -> Arr:
+            a = arr(key)
+            if a.shape != (nt,):
+                raise UserError(f"{source}: {key}: expected a list of {nt} values (one "
+                                "per TWS)")
+            return a
+
+        grid = {k: g(k) for k in GRID_KEYS if k in d}
+        for key in ("speed_kn", "beat_vmg_kn", "run_vmg_kn", "beat_speed_kn", "run_speed_kn"):
+            if key in d:
+                a = grid[key] if key in grid else v(key)
+                bad = a[np.isinf(a) | (a < 0)]
+                if bad.size:
+                    raise UserError(f"{source}: {key}: {bad[0]:g}: speeds must be finite and "
+                                    ">= 0 kn (null for not converged)")
         conv = np.array(d["converged"], dtype=bool) if "converged" in d \
             else np.isfinite(grid["speed_kn"])
         conv &= np.isfinite(grid["speed_kn"])

@@ -26,8 +26,14 @@ def run(args: argparse.Namespace) -> int:
     from vpp.exports import certificate_text
     from vpp.grids import solve_polar
     from vpp.handicap import compute_handicaps
-    from yachtsim.cli.common import check_output_path, print_json, write_text_atomic
+    from yachtsim.cli.common import (
+        check_distinct_outputs,
+        check_output_path,
+        print_json,
+        write_text_atomic,
+    )
 
+    check_distinct_outputs({"-o": args.output}, [args.boat])
     if args.output:
         check_output_path(args.output, args.force)
     p = solve_polar(load_boat(args.boat), mode=args.mode)

@@ -89,3 +89,25 @@ def write_atomic(path: str | os.PathLike[str], writer: Callable[[Path], None]) -
 
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     return write_atomic(path, lambda tmp: tmp.write_text(text))
+
+
+def check_distinct_outputs(outputs: dict[str, str | None], inputs: list[str],
+                           suffixes: dict[str, str] | None = None) -> None:
+    """Refuse an output that is one of the inputs, two options naming the same file, or (with
+    ``suffixes``: option -> required extension) a file of the wrong type. ``outputs`` maps the
+    option name (``--rerun``) to its path (None when not given)."""
+    seen: dict[Path, str] = {}
+    ins = {Path(i).resolve() for i in inputs}
+    for opt, path in outputs.items():
+        if not path:
+            continue
+        want = (suffixes or {}).get(opt)
+        if want and not str(path).lower().endswith(want):
+            raise UserError(f"{path}: {opt} writes a {want} file (name it {want})")
+        r = Path(path).resolve()
+        if r in ins:
+            raise UserError(f"{path}: {opt} would overwrite the input file; choose another name")
+        if r in seen:
+            raise UserError(f"{path}: named by both {seen[r]} and {opt}; give each output its "
+                            "own file")
+        seen[r] = opt

@@ -62,15 +62,25 @@ def run(args: argparse.Namespace) -> int:
     from forces.boat import load_boat
     from forces.errors import UserError
     from vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN, solve_polar
-    from yachtsim.cli.common import check_output_path, print_json, write_text_atomic
+    from yachtsim.cli.common import (
+        check_distinct_outputs,
+        check_output_path,
+        print_json,
+        write_atomic,
+        write_text_atomic,
+    )
 
-    outs = [x for x in (args.output, args.orc_data, args.plot, args.crossover, args.rerun) if x]
-    for o in outs:  # fail before solving
-        check_output_path(o, args.force)
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"{args.plot}: --plot writes a PNG file (name it .png)")
     if args.crossover and not args.crossover.lower().endswith(".png"):
         raise UserError(f"{args.crossover}: --crossover writes a PNG file (name it .png)")
+    check_distinct_outputs(
+        {"-o": args.output, "--orc-data": args.orc_data, "--plot": args.plot,
+         "--crossover": args.crossover, "--rerun": args.rerun}, [args.boat],
+        {"--orc-data": ".json", "--rerun": ".rrd"})
+    outs = [x for x in (args.output, args.orc_data, args.plot, args.crossover, args.rerun) if x]
+    for o in outs:  # fail before solving
+        check_output_path(o, args.force)
     boat = load_boat(args.boat)
     tws = args.tws_kn or DEFAULT_TWS_KN
     twa = args.twa_deg or DEFAULT_TWA_DEG
@@ -103,8 +113,9 @@ def run(args: argparse.Namespace) -> int:
         from logs.rerun_view import save_polar_rrd
 
         d = p.to_json_dict()
-        save_polar_rrd(args.rerun, {"tws_kn": d["tws_kn"], "twa_deg": d["twa_deg"],
-                                    "speed_kn": d["speed_kn"], "sail": d["sail"]})
+        rows = {"tws_kn": d["tws_kn"], "twa_deg": d["twa_deg"], "speed_kn": d["speed_kn"],
+                "sail": d["sail"]}
+        write_atomic(args.rerun, lambda tmp: save_polar_rrd(tmp, rows))
     if args.json:
         print_json(p.to_json_dict())
     elif not args.output:

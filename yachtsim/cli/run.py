@@ -25,7 +25,7 @@ def register(sub: Any) -> None:
     p.add_argument("--realtime", metavar="FACTOR", type=float, default=None,
                    help="pace the run at FACTOR x real time (default: as fast as possible)")
     p.add_argument("--dt", metavar="S", type=float, default=None,
-                   help="integration step in seconds (default: the scenario's, 0.02)")
+                   help="integration step in seconds, at most 0.2 (default: the scenario's, 0.02)")
     p.add_argument("--controller", choices=("autopilot", "prescribed", "none"), default=None,
                    help="override the scenario's controller")
     p.add_argument("--members", metavar="N", type=int, default=None,
@@ -84,15 +84,18 @@ def run(args: argparse.Namespace) -> int:
     from sim.api import setup_scenario
     from sim.logging import RunLog
     from sim.scenario import load_scenario
-    from yachtsim.cli.common import check_output_path, print_json
+    from yachtsim.cli.common import check_distinct_outputs, check_output_path, print_json
 
-    if args.dt is not None and not (0.0 < args.dt <= 0.5):
-        raise UserError(f"--dt = {args.dt}: must be greater than 0 and at most 0.5 s")
-    if args.realtime is not None and args.realtime <= 0:
-        raise UserError(f"--realtime = {args.realtime}: must be greater than 0")
+    if args.dt is not None and not (0.0 < args.dt <= 0.2):
+        # the YD-41 tack diverges at 0.3 s (RK4 on the roll / sway modes), works at 0.25 s
+        raise UserError(f"--dt = {args.dt}: must be greater than 0 and at most 0.2 s")
+    if args.realtime is not None and not (0.0 < args.realtime < float("inf")):
+        raise UserError(f"--realtime = {args.realtime}: must be a number greater than 0")
     if args.members is not None and args.members < 1:
         raise UserError(f"--members = {args.members}: must be at least 1")
     scn = load_scenario(args.scenario)
+    check_distinct_outputs({"-o": None if args.no_log else args.output, "--rerun": args.rerun},
+                           [args.scenario, str(scn.boat_path)], {"--rerun": ".rrd"})
     out_path = None
     if not args.no_log:
         out_path = check_output_path(args.output, args.force) if args.output else \
