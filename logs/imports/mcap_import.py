@@ -1,5 +1,5 @@
 """Import our own MCAP run logs (and foreign ones with foxglove LocationFix/FrameTransform)
-through the logs helper's reader (`logs.mcap_reader.read_run`, see docs/logs.md).
+through the logs reader (`logs.mcap_reader.read_run`, see docs/logs.md).
 
 State fields used (first found wins): position `fix.lat_deg/lon_deg`, else `pose.north_m/east_m`
 (or state `north_m/east_m`) converted with the file origin (pymap3d); `sog_kn`/`cog_deg`, else
