@@ -107,6 +107,34 @@ def rotation_body_to_ned(euler: ArrayLike) -> NDArray[np.float64]:
     return r
 
 
+def relative_air_components(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLike,
+                            nu: ArrayLike, r_body_m: ArrayLike, origin_z_m: ArrayLike = 0.0
+                            ) -> tuple[NDArray[np.float64], ...]:
+    """The components ``(vx, vy, vz, height)`` of :func:`apparent_wind_body`, written out
+    term by term (Fossen's R(Theta) entries, no einsum or stacking: the batched aero and the
+    simulator call it on (boats x points) arrays every RK4 stage). Arguments as there."""
+    e = np.asarray(euler, dtype=float)
+    n = np.asarray(nu, dtype=float)
+    r = np.asarray(r_body_m, dtype=float)
+    cf, sf = np.cos(e[..., 0]), np.sin(e[..., 0])
+    ct, st = np.cos(e[..., 1]), np.sin(e[..., 1])
+    cp, sp = np.cos(e[..., 2]), np.sin(e[..., 2])
+    rx, ry, rz = r[..., 0], r[..., 1], r[..., 2]
+    height = np.asarray(origin_z_m, dtype=float) - (-st * rx + ct * sf * ry + ct * cf * rz)
+    z = np.maximum(height, Z_MIN_M)
+    vt = np.asarray(tws_ref_ms, dtype=float) * (np.log(z / Z0_M) / math.log(ZREF_M / Z0_M))
+    d = np.asarray(twd_rad, dtype=float)
+    an, ae = -vt * np.cos(d), -vt * np.sin(d)
+    # R^T v_air with v_air = (an, ae, 0)
+    bx = cp * ct * an + sp * ct * ae
+    by = (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae
+    bz = (sp * sf + cp * cf * st) * an + (-cp * sf + st * sp * cf) * ae
+    u, v, w = n[..., 0], n[..., 1], n[..., 2]
+    p, q, rr = n[..., 3], n[..., 4], n[..., 5]
+    return (bx - (u + q * rz - rr * ry), by - (v + rr * rx - p * rz),
+            bz - (w + p * ry - q * rx), height)
+
+
 def apparent_wind_body(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLike,
                        nu: ArrayLike, r_body_m: ArrayLike, origin_z_m: ArrayLike = 0.0
                        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -125,17 +153,24 @@ def apparent_wind_body(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLi
     Leading dimensions of all inputs broadcast (give points shape (B, K, 3) and the boat
     state shape (B, 1, ...) for K points per boat).
     """
-    e = np.asarray(euler, dtype=float)
-    n = np.asarray(nu, dtype=float)
-    r = np.asarray(r_body_m, dtype=float)
-    rot = rotation_body_to_ned(e)
-    offset_ned = np.einsum("...ij,...j->...i", rot, r)
-    height = np.asarray(origin_z_m, dtype=float) - offset_ned[..., 2]
-    v_air_ned = wind_velocity_ned(wind_at_height(tws_ref_ms, height), twd_rad)
-    v_air_body = np.einsum("...ji,...j->...i", rot, v_air_ned)
-    omega = n[..., 3:6]
-    v_point = n[..., 0:3] + np.cross(omega, r)
-    return v_air_body - v_point, height
+    vx, vy, vz, height = relative_air_components(tws_ref_ms, twd_rad, euler, nu, r_body_m,
+                                                 origin_z_m)
+    return np.stack([vx, vy, vz], axis=-1), height
+
+
+def relative_air_xy1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, psi: float,
+                     u: float, v: float, p: float, q: float, r: float, rx: float, ry: float,
+                     rz: float, origin_z_m: float) -> tuple[float, float]:
+    """Body x and y of :func:`apparent_wind_body` for one boat and one point, in Python floats
+    (the single-boat simulator calls it every step)."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    h = origin_z_m - (-st * rx + ct * sf * ry + ct * cf * rz)
+    vt = tws_ref_ms * math.log(max(h, Z_MIN_M) / Z0_M) / math.log(ZREF_M / Z0_M)
+    an, ae = -vt * math.cos(twd_rad), -vt * math.sin(twd_rad)
+    bx = cp * ct * an + sp * ct * ae
+    by = (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae
+    return bx - (u + q * rz - r * ry), by - (v + r * rx - p * rz)
 
 
 def awa_aws_from_relative(v_rel_body: ArrayLike) -> tuple[NDArray[np.float64],

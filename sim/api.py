@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from forces.boat import Boat, load_boat
 from forces.constants import DEG, KNOT
 from forces.errors import UserError
-from forces.wind import WindField, WindShift
+from forces.wind import WindField, WindShift, wrap_angle
 from sim.autopilot import AutopilotGains
 from sim.autotrim import TrimTable, default_table, trim_table_from_points
 from sim.dynamics import Dynamics, DynOptions, Env, build_dynamics
@@ -408,8 +408,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         heading = ini.get("heading_deg")
         psi = np.mod(twd0 - twa0, 2 * np.pi) if heading is None else \
             np.full(members, float(heading) * DEG)
-        twa0 = np.asarray(np.broadcast_to(np.mod(twd0 - psi + np.pi, 2 * np.pi) - np.pi,
-                                          (members,)))
+        twa0 = np.asarray(np.broadcast_to(wrap_angle(twd0 - psi), (members,)))
         side = np.where(twa0 >= 0, 1.0, -1.0)
         spd = float(ini.get("speed_kn", 0.0)) * KNOT if mode == "explicit" else 0.0
         st = BoatState.from_nav(

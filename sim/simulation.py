@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from forces.constants import DEG, KNOT
-from forces.wind import Z0_M, ZREF_M, rotation_body_to_ned
+from forces.wind import relative_air_components, relative_air_xy1, rotation_body_to_ned
 from sim import actuators as act_mod
 from sim.autopilot import Autopilot, AutopilotGains
 from sim.autotrim import TrimTable, default_table
@@ -34,46 +34,17 @@ from sim.state import BoatState
 
 
 def fast_apparent_wind(tws, twd, eta, nu, ce) -> tuple[NDArray, NDArray]:
-    """(AWS, AWA) at the body point ``ce`` (3,) including the boat's rotation, written out
-    (same result as ``forces.wind.apparent_wind_body`` + ``awa_aws_from_relative``)."""
+    """(AWS, AWA) at the body point ``ce`` (3,) including the boat's rotation: the body x-y
+    components of ``forces.wind.apparent_wind_body`` (a float path for one boat)."""
     if eta.shape[0] == 1:
-        return _fast_apparent_wind1(float(tws[0]), float(twd[0]), eta[0], nu[0], ce)
-    phi, th, psi = eta[:, 3], eta[:, 4], eta[:, 5]
-    cf, sf, ct, st_, cp, sp = (np.cos(phi), np.sin(phi), np.cos(th), np.sin(th), np.cos(psi),
-                               np.sin(psi))
-    rx, ry, rz = ce
-    down = -st_ * rx + ct * sf * ry + ct * cf * rz
-    h = np.maximum(-eta[:, 2] - down, 0.05)
-    vt = tws * (np.log(h / Z0_M) / np.log(ZREF_M / Z0_M))
-    # air velocity (NED) -vt (cos twd, sin twd, 0) in body axes: R^T v
-    an, ae = -vt * np.cos(twd), -vt * np.sin(twd)
-    a1 = cp * an + sp * ae  # along the heading (horizontal)
-    a2 = -sp * an + cp * ae  # across
-    bx = ct * a1
-    by = sf * st_ * a1 + cf * a2
-    p, q, r = nu[:, 3], nu[:, 4], nu[:, 5]
-    vx = bx - (nu[:, 0] + q * rz - r * ry)
-    vy = by - (nu[:, 1] + r * rx - p * rz)
+        e, n = eta[0], nu[0]
+        vx, vy = relative_air_xy1(float(tws[0]), float(twd[0]), float(e[3]), float(e[4]),
+                                  float(e[5]), float(n[0]), float(n[1]), float(n[3]),
+                                  float(n[4]), float(n[5]), float(ce[0]), float(ce[1]),
+                                  float(ce[2]), -float(e[2]))
+        return np.array([math.hypot(vx, vy)]), np.array([math.atan2(-vy, -vx)])
+    vx, vy, _vz, _h = relative_air_components(tws, twd, eta[:, 3:6], nu, ce, -eta[:, 2])
     return np.hypot(vx, vy), np.arctan2(-vy, -vx)
-
-
-def _fast_apparent_wind1(tws: float, twd: float, eta, nu, ce) -> tuple[NDArray, NDArray]:
-    phi, th, psi = float(eta[3]), float(eta[4]), float(eta[5])
-    cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
-    cp, sp = math.cos(psi), math.sin(psi)
-    rx, ry, rz = float(ce[0]), float(ce[1]), float(ce[2])
-    down = -st_ * rx + ct * sf * ry + ct * cf * rz
-    h = max(-float(eta[2]) - down, 0.05)
-    vt = tws * (math.log(h / Z0_M) / math.log(ZREF_M / Z0_M))
-    an, ae = -vt * math.cos(twd), -vt * math.sin(twd)
-    a1 = cp * an + sp * ae
-    a2 = -sp * an + cp * ae
-    bx = ct * a1
-    by = sf * st_ * a1 + cf * a2
-    u, v, p, q, r = float(nu[0]), float(nu[1]), float(nu[3]), float(nu[4]), float(nu[5])
-    vx = bx - (u + q * rz - r * ry)
-    vy = by - (v + r * rx - p * rz)
-    return np.array([math.hypot(vx, vy)]), np.array([math.atan2(-vy, -vx)])
 
 
 @dataclass

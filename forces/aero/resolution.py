@@ -33,7 +33,7 @@ from forces.aero.model import AeroModel
 from forces.aero.windage import ELEMENTS, drag_area, element_state
 from forces.constants import RHO_AIR
 from forces.errors import UserError
-from forces.wind import Z0_M, Z_MIN_M, ZREF_M, apparent_wind_orc
+from forces.wind import apparent_wind_orc, relative_air_components
 
 _R2D = 180.0 / np.pi
 
@@ -161,23 +161,11 @@ def aero_orc(model: AeroModel, sail_set: np.ndarray | int, tws_ms: np.ndarray | 
 
 def relative_wind_xy(tws: np.ndarray, twd: np.ndarray, euler: np.ndarray, nu: np.ndarray,
                      pts: np.ndarray, oz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Body x and y components of ``forces.wind.apparent_wind_body`` for points (N, K, 3) with
-    y = 0 and boat states (N,): the same formulas written out per component (the general
-    einsum form costs about 1 ms for 1000 x 6 points). Tested equal to it."""
-    phi, th, psi = euler[:, 0:1], euler[:, 1:2], euler[:, 2:3]
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(th), np.sin(th)
-    cp, sp = np.cos(psi), np.sin(psi)
-    px, pz = pts[..., 0], pts[..., 2]
-    h = oz[:, None] - (-st * px + ct * cf * pz)
-    vt = tws[:, None] * (np.log(np.maximum(h, Z_MIN_M) / Z0_M) / np.log(ZREF_M / Z0_M))
-    an = -vt * np.cos(twd)[:, None]
-    ae = -vt * np.sin(twd)[:, None]
-    bx = cp * ct * an + sp * ct * ae
-    by = (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae
-    u, v = nu[:, 0:1], nu[:, 1:2]
-    p, q, r = nu[:, 3:4], nu[:, 4:5], nu[:, 5:6]
-    return bx - (u + q * pz), by - (v + r * px - p * pz)
+    """Body x and y of :func:`forces.wind.apparent_wind_body` for points (N, K, 3) of boats
+    whose states are (N,) (:func:`forces.wind.relative_air_components`)."""
+    vx, vy, _vz, _h = relative_air_components(tws[:, None], twd[:, None], euler[:, None, :],
+                                              nu[:, None, :], pts, oz[:, None])
+    return vx, vy
 
 
 def aero_forces_body(model: AeroModel, sail_set: np.ndarray | int, flat: np.ndarray | float,
