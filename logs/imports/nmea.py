@@ -52,6 +52,14 @@ def _f(s: str) -> float:
     return float(s)
 
 
+def _true_or_magnetic(true_field: str, magnetic_field: str, variation_deg: float) -> float:
+    """A true bearing (deg) from its field, else from the magnetic one plus the variation."""
+    t = _f(true_field)
+    if math.isnan(t) and math.isfinite(variation_deg):
+        return _f(magnetic_field) + variation_deg  # NaN when the magnetic field is empty too
+    return t
+
+
 def _latlon(v: str, hemi: str, is_lat: bool) -> float:
     if not v.strip():
         return math.nan
@@ -228,10 +236,7 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                         vals["cog_rad"] = _f(d[0]) * _D2R
                         vals["sog_mps"] = _f(d[2]) * KN
                 elif stype == "VHW":
-                    hdg_t = _f(d[0])
-                    if math.isnan(hdg_t) and math.isfinite(_f(d[2])) and math.isfinite(variation):
-                        hdg_t = _f(d[2]) + variation
-                    vals["hdg_rad"] = hdg_t * _D2R
+                    vals["hdg_rad"] = _true_or_magnetic(d[0], d[2], variation) * _D2R
                     stw = _f(d[4]) * KN
                     if math.isnan(stw) and len(d) > 6:
                         stw = _f(d[6]) * 1000.0 / 3600.0
@@ -277,10 +282,7 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                     key = ("awa_rad", "aws_mps") if stype == "VWR" else ("twa_rad", "tws_mps")
                     vals[key[0]], vals[key[1]] = ang, spd
                 elif stype == "MWD":
-                    twd = _f(d[0])
-                    if math.isnan(twd) and math.isfinite(_f(d[2])) and math.isfinite(variation):
-                        twd = _f(d[2]) + variation
-                    vals["twd_rad"] = twd * _D2R
+                    vals["twd_rad"] = _true_or_magnetic(d[0], d[2], variation) * _D2R
                     spd = _f(d[4]) * KN
                     if math.isnan(spd) and len(d) > 6:
                         spd = _f(d[6])
