@@ -12,9 +12,8 @@ import timeit
 from pathlib import Path
 
 import numpy as np
-
-from forces.aero import aero_forces_body, aero_orc, build_aero
-from forces.boat import load_boat
+from yachtsim.forces.aero import aero_forces_body, aero_orc, build_aero
+from yachtsim.forces.boat import load_boat
 
 ROOT = Path(__file__).resolve().parent.parent
 

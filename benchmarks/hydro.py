@@ -29,8 +29,8 @@ def _time(fn, n: int) -> float:
 
 
 def main() -> None:
-    from forces.boat import load_boat
-    from forces.hydro import build_hydro, hydro_forces_body, resistance_orc
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.forces.hydro import build_hydro, hydro_forces_body, resistance_orc
 
     ap = argparse.ArgumentParser()
     ap.add_argument("boat", nargs="?", default=str(_HERE.parent / "scenarios/boats/yd41.toml"))

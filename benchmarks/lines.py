@@ -19,9 +19,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    from forces.lines.lpp import Flotation, process
-    from forces.lines.offsets import read_offsets
-    from forces.lines.stability import gz_curve
+    from yachtsim.forces.lines.lpp import Flotation, process
+    from yachtsim.forces.lines.offsets import read_offsets
+    from yachtsim.forces.lines.stability import gz_curve
 
     path = ROOT / "scenarios" / "hulls" / "orc40.off"
     process(read_offsets(path), Flotation(displacement_kg=8300.0), with_gz=False)  # warm up

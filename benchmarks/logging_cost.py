@@ -25,8 +25,8 @@ FORCE_KEYS = [f"{part}_{c}" for part in ("sail", "hull", "keel", "rudder") for c
 
 
 def run(steps: int, step_s: float = 1e-3) -> dict[str, float]:
-    from logs.mcap_writer import RunWriter
-    from logs.meshes import demo_boat_meshes
+    from yachtsim.logs.mcap_writer import RunWriter
+    from yachtsim.logs.meshes import demo_boat_meshes
 
     dt = 0.02
     states = []
@@ -53,8 +53,8 @@ def run(steps: int, step_s: float = 1e-3) -> dict[str, float]:
                 w.write_parts("boat", t, {"main": 0.3, "rudder": -0.05})
         total = time.perf_counter() - t0
         size = os.path.getsize(path)
-        from logs.mcap_reader import read_track
-        from logs.mcap_writer import write_run
+        from yachtsim.logs.mcap_reader import read_track
+        from yachtsim.logs.mcap_writer import write_run
 
         t1 = time.perf_counter()
         tracks = read_track(path)
@@ -64,7 +64,7 @@ def run(steps: int, step_s: float = 1e-3) -> dict[str, float]:
         batch_s = time.perf_counter() - t2
         # rerun live view (file sink only, as without a viewer), every 2nd step, sent by a
         # background thread: the call cost is what the simulation thread pays
-        from logs.rerun_view import LiveView
+        from yachtsim.logs.rerun_view import LiveView
 
         t3 = time.perf_counter()
         in_call = 0.0

@@ -29,10 +29,9 @@ def main() -> int:
     args = ap.parse_args()
 
     import numpy as np
-
-    from forces.boat import load_boat
-    from vpp.grids import solve_polar
-    from vpp.model import BoatForces
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.vpp.grids import solve_polar
+    from yachtsim.vpp.model import BoatForces
 
     t0 = time.perf_counter()
     model = BoatForces(load_boat(args.boat))

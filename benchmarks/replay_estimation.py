@@ -17,8 +17,8 @@ import numpy as np
 # the project root first: benchmarks/sim.py would otherwise shadow the `sim` package
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sim.estimation import detect_manoeuvres, estimate_state  # noqa: E402
-from sim.estimation.synthetic import kinematic_track  # noqa: E402
+from yachtsim.sim.estimation import detect_manoeuvres, estimate_state  # noqa: E402
+from yachtsim.sim.estimation.synthetic import kinematic_track  # noqa: E402
 
 KN = 1852 / 3600
 

@@ -30,8 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dt", type=float, default=0.02)
     args = ap.parse_args(argv)
 
-    from sim.api import setup_scenario
-    from sim.scenario import scenario_from_dict
+    from yachtsim.sim.api import setup_scenario
+    from yachtsim.sim.scenario import scenario_from_dict
 
     def scn(members: int):
         data = {"boat": "boats/yd41.toml", "duration_s": 600.0, "dt_s": args.dt,

@@ -18,11 +18,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from logs.errors import LogFormatError
-from logs.frames import quat_to_euler
-from logs.meshes import Mesh
-from logs.track import JSON_GROUPS
+from yachtsim.logs.errors import LogFormatError
+from yachtsim.logs.frames import quat_to_euler
+from yachtsim.logs.meshes import Mesh
+from yachtsim.logs.track import JSON_GROUPS
 
 __all__ = ["RunData", "LogFormatError", "read_run", "read_track"]
 

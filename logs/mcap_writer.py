@@ -27,10 +27,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from logs.frames import NED_TO_ENU_XYZW, euler_to_quat, ned_to_geodetic
-from logs.meshes import Mesh, as_mesh
-from logs.track import (
+from yachtsim.logs.frames import NED_TO_ENU_XYZW, euler_to_quat, ned_to_geodetic
+from yachtsim.logs.meshes import Mesh, as_mesh
+from yachtsim.logs.track import (
     JSON_GROUPS,
     check_lengths,
     group_fields,

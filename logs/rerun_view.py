@@ -24,10 +24,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from logs.frames import euler_to_quat, quat_about_z
-from logs.meshes import Mesh, as_mesh
-from logs.track import fix_arrays, group_fields, group_time, pose_arrays
+from yachtsim.logs.frames import euler_to_quat, quat_about_z
+from yachtsim.logs.meshes import Mesh, as_mesh
+from yachtsim.logs.track import fix_arrays, group_fields, group_time, pose_arrays
 
 ARROW_M_PER_KN = 0.5
 PART_CHILD = "mesh"  # world/<boat>/<part> = pivot offset, world/<boat>/<part>/mesh = rotation

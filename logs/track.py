@@ -10,8 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-
-from logs.frames import enu_flu_to_ned_frd, geodetic_to_ned, ned_to_geodetic, quat_to_euler
+from yachtsim.logs.frames import enu_flu_to_ned_frd, geodetic_to_ned, ned_to_geodetic, quat_to_euler
 
 GROUPS: tuple[str, ...] = ("controls", "forces", "wind", "pose", "fix", "parts")
 JSON_GROUPS: tuple[str, ...] = ("controls", "forces", "wind")

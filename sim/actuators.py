@@ -16,9 +16,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat
-from forces.constants import DEG
+from yachtsim.forces.boat import Boat
+from yachtsim.forces.constants import DEG
 
 NAMES = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant")
 

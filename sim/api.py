@@ -13,19 +13,18 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, load_boat
-from forces.constants import DEG, KNOT
-from forces.errors import UserError
-from forces.wind import WindField, WindShift, wrap_angle
-from sim.autopilot import AutopilotGains
-from sim.autotrim import TrimTable, default_table, trim_table_from_points
-from sim.dynamics import Dynamics, DynOptions, Env, build_dynamics
-from sim.manoeuvres import Event
-from sim.scenario import Scenario, load_scenario
-from sim.simulation import Controls, Recorder, Simulation
-from sim.state import BoatState
-from sim.steady import level_w, solve_steady
+from yachtsim.forces.boat import Boat, load_boat
+from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.wind import WindField, WindShift, wrap_angle
+from yachtsim.sim.autopilot import AutopilotGains
+from yachtsim.sim.autotrim import TrimTable, default_table, trim_table_from_points
+from yachtsim.sim.dynamics import Dynamics, DynOptions, Env, build_dynamics
+from yachtsim.sim.manoeuvres import Event
+from yachtsim.sim.scenario import Scenario, load_scenario
+from yachtsim.sim.simulation import Controls, Recorder, Simulation
+from yachtsim.sim.state import BoatState
+from yachtsim.sim.steady import level_w, solve_steady
 
 __all__ = ["BoatState", "Controls", "Simulation", "Recorder", "build_dynamics",
            "load_scenario", "run_scenario", "execute", "steady_state", "ScenarioRun"]
@@ -91,7 +90,7 @@ def vpp_forces(boat: Boat) -> Any:
     key = boat
     if key not in _VPP_CACHE:
         try:
-            from vpp.model import BoatForces
+            from yachtsim.vpp.model import BoatForces
 
             _VPP_CACHE[key] = BoatForces(boat)
         except ImportError:
@@ -106,7 +105,7 @@ def _vpp_steady_one(boat: Boat, tws_ms: float, twa: float, sail_set: Any) -> Any
         res = None
         if bf is not None:
             try:
-                from vpp.grids import steady_state as vpp_steady
+                from yachtsim.vpp.grids import steady_state as vpp_steady
 
                 res = vpp_steady(bf, tws_ms, twa, mode="balanced", sail_set=sail_set)
             except (ImportError, UserError, ValueError):
@@ -155,7 +154,7 @@ def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False) -> float:
         bf = vpp_forces(boat)
         if bf is not None:
             try:
-                from vpp.grids import solve_polar
+                from yachtsim.vpp.grids import solve_polar
 
                 grid = tuple(range(130, 181, 2)) if downwind else tuple(range(30, 61, 1))
                 p = solve_polar(bf, tws_kn=(tws_ms / KNOT,), twa_deg=grid, mode="orc")
@@ -261,7 +260,7 @@ def trim_table_for(boat: Boat, tws_ms: float) -> TrimTable:
     bf = vpp_forces(boat)
     if bf is not None:
         try:
-            from vpp.grids import trim_table
+            from yachtsim.vpp.grids import trim_table
 
             tt = trim_table(bf, tws_kn=(tws_ms / KNOT,), twa_deg=tuple(range(30, 181, 10)),
                             mode="orc")
@@ -299,7 +298,7 @@ def _rudder_table_from_log(path: str, scn: Scenario) -> list[list[float]]:
     if not p.exists():
         raise UserError(f"{scn.path}: prescribed.log = {path!r}: no such file")
     if p.suffix.lower() == ".mcap":
-        from logs.mcap_reader import read_track
+        from yachtsim.logs.mcap_reader import read_track
 
         tracks = read_track(p)
         tr = next(iter(tracks.values()))
@@ -423,7 +422,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
             north_m=float(ini.get("north_m", 0.0)), east_m=float(ini.get("east_m", 0.0)),
             sail_set=sail_idx, n=members)
         if env.has_current:  # the given speed is through the water: add the current
-            from forces.wind import rotation_body_to_ned
+            from yachtsim.forces.wind import rotation_body_to_ned
 
             rot = rotation_body_to_ned(st.eta[:, 3:6])
             st.nu[:, 0:3] += np.einsum("nji,nj->ni", rot, env.current_ned_ms)
@@ -568,8 +567,8 @@ def run_scenario(scn: Scenario | str, *, dt_s: float | None = None,
 def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=None,
             progress=None) -> ScenarioRun:
     """Step a prepared scenario to its duration, then evaluate gates and the summary."""
-    from sim.gates import evaluate_gates, summarise
-    from sim.realtime import Pacer
+    from yachtsim.sim.gates import evaluate_gates, summarise
+    from yachtsim.sim.realtime import Pacer
 
     sim = setup.sim
     steps = int(round(setup.scenario.duration_s / sim.dt_s))

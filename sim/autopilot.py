@@ -22,9 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG
-from sim.kinematics import wrap_pi
+from yachtsim.forces.constants import DEG
+from yachtsim.sim.kinematics import wrap_pi
 
 
 @dataclass(frozen=True)

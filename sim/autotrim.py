@@ -13,8 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG
+from yachtsim.forces.constants import DEG
 
 CREW_IN_AWA_RAD = 10.0 * DEG
 """Below this apparent wind angle (head to wind in a tack) the crew comes in to the centreline."""

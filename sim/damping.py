@@ -25,12 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, HullParameters
-from forces.constants import RHO_WATER
-from sim.geometry import fins, hull_sections, to_body
-from sim.mass import MassModel
-from sim.restoring import Restoring
+from yachtsim.forces.boat import Boat, HullParameters
+from yachtsim.forces.constants import RHO_WATER
+from yachtsim.sim.geometry import fins, hull_sections, to_body
+from yachtsim.sim.mass import MassModel
+from yachtsim.sim.restoring import Restoring
 
 
 @dataclass(frozen=True)

@@ -31,14 +31,19 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, HullParameters, crew_weight_kg, hull_parameters
-from forces.constants import DEG, RHO_AIR
-from forces.wind import WindField, apparent_wind_body, rotation_body_to_ned
-from sim.damping import Damping, build_damping, damping_tau
-from sim.kinematics import eta_dot
-from sim.mass import MassModel, build_mass
-from sim.restoring import Restoring, build_restoring, gm_from_gz, gz_from_table, restoring_tau
+from yachtsim.forces.boat import Boat, HullParameters, crew_weight_kg, hull_parameters
+from yachtsim.forces.constants import DEG, RHO_AIR
+from yachtsim.forces.wind import WindField, apparent_wind_body, rotation_body_to_ned
+from yachtsim.sim.damping import Damping, build_damping, damping_tau
+from yachtsim.sim.kinematics import eta_dot
+from yachtsim.sim.mass import MassModel, build_mass
+from yachtsim.sim.restoring import (
+    Restoring,
+    build_restoring,
+    gm_from_gz,
+    gz_from_table,
+    restoring_tau,
+)
 
 ACTUATORS = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant")
 
@@ -371,7 +376,7 @@ _FN: dict[str, Any] = {}
 def _aero_fn():
     f = _FN.get("aero")
     if f is None:
-        from forces.aero import aero_forces_body as f
+        from yachtsim.forces.aero import aero_forces_body as f
 
         _FN["aero"] = f
     return f
@@ -380,7 +385,7 @@ def _aero_fn():
 def _hydro_fn():
     f = _FN.get("hydro")
     if f is None:
-        from forces.hydro import hydro_forces_body as f
+        from yachtsim.forces.hydro import hydro_forces_body as f
 
         _FN["hydro"] = f
     return f
@@ -419,8 +424,8 @@ def _scalar_aero(model: Any) -> Any:
     return (F, M) float triples; used only if it reproduces ``aero_forces_body`` on test
     states, else None (the public function is used)."""
     try:
-        from forces.aero import aero_forces_body
-        from forces.aero.fast import body_scalar
+        from yachtsim.forces.aero import aero_forces_body
+        from yachtsim.forces.aero.fast import body_scalar
 
         sets = model.fast.sets
 
@@ -450,10 +455,10 @@ def _scalar_aero(model: Any) -> Any:
 def _try_build(name: str, boat: Boat) -> tuple[Any, str | None]:
     try:
         if name == "aero":
-            from forces.aero import build_aero
+            from yachtsim.forces.aero import build_aero
 
             return build_aero(boat), None
-        from forces.hydro import build_hydro
+        from yachtsim.forces.hydro import build_hydro
 
         return build_hydro(boat), None
     except ImportError as exc:
@@ -492,7 +497,7 @@ def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any =
     arm = crew_arm_m(boat, hp)
     if hydro is not None:
         try:
-            from forces.hydro import righting_arm_m
+            from yachtsim.forces.hydro import righting_arm_m
 
             def gz_func(h, _m=hydro):
                 return np.asarray(righting_arm_m(_m, h), dtype=float)
@@ -514,7 +519,7 @@ def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any =
             notes.append(f"GZ = {gm:.2f} sin(phi) cos^2(phi) (no GZ input, no hydro model)")
     if hydro is not None:
         try:
-            from forces.stability.righting import _stab
+            from yachtsim.forces.stability.righting import _stab
 
             stab = _stab(hydro)
             cw, arm = float(stab.crew_moment_kgm), 1.0  # crew weight x arm (ORC 4.30/4.31)

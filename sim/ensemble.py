@@ -20,9 +20,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-
-from sim.api import ScenarioRun, execute, setup_scenario
-from sim.scenario import Scenario
+from yachtsim.sim.api import ScenarioRun, execute, setup_scenario
+from yachtsim.sim.scenario import Scenario
 
 
 @dataclass

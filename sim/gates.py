@@ -21,8 +21,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG, KNOT
+from yachtsim.forces.constants import DEG, KNOT
 
 
 def _unwrap_deg(a: NDArray) -> NDArray:

@@ -17,9 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, HullParameters
-from forces.boat.derive import area_curve_exponent
+from yachtsim.forces.boat import Boat, HullParameters
+from yachtsim.forces.boat.derive import area_curve_exponent
 
 
 @dataclass(frozen=True)

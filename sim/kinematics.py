@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.wind import rotation_body_to_ned, wrap_angle
+from yachtsim.forces.wind import rotation_body_to_ned, wrap_angle
 
 __all__ = ["rotation_body_to_ned", "euler_rate_matrix", "eta_dot", "wrap_pi", "wrap_2pi"]
 

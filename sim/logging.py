@@ -13,8 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from forces.constants import DEG
+from yachtsim.forces.constants import DEG
 
 MAX_LOGGED = 10
 
@@ -35,8 +34,8 @@ def boat_meshes(setup) -> list[Any]:
     rudder from :func:`forces.lines.hull_mesh` (the offsets file, or the parametric hull of
     the main dimensions), the rudder pivoting about its stock, and the main and headsail as
     triangles from the rig measurements, pivoting about the mast and the stem."""
-    from forces.lines import hull_mesh
-    from logs.meshes import Mesh, boatfile_to_body, sail_mesh
+    from yachtsim.forces.lines import hull_mesh
+    from yachtsim.logs.meshes import Mesh, boatfile_to_body, sail_mesh
 
     boat = setup.dyn.boat
     hp = setup.dyn.hp
@@ -95,14 +94,15 @@ class RunLog:
         lat = float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0]))
         lon = float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1]))
         if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 360.0):
-            from forces.errors import UserError
+            from yachtsim.forces.errors import UserError
 
             raise UserError(f"{setup.scenario.path}: outputs.origin_lat_deg/origin_lon_deg = "
                             f"{lat:g}, {lon:g}: latitude must lie in -90..90 deg and longitude "
                             "in -180..360 deg")
         self.origin = (lat, lon)
         if self.mcap_path is not None:
-            from logs.mcap_writer import RunWriter
+            from yachtsim.logs.mcap_writer import RunWriter
+
             from yachtsim import __version__
 
             self.tmp = self.mcap_path.with_name(f".{self.mcap_path.name}.{os.getpid()}.part")
@@ -118,7 +118,7 @@ class RunLog:
                 self.writer.write_scene(name, 0.0, self.meshes)
         self.live = None
         if spawn:
-            from logs.rerun_view import LiveView
+            from yachtsim.logs.rerun_view import LiveView
 
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon)
@@ -163,7 +163,7 @@ class RunLog:
             if self.tmp is not None and self.tmp.exists():
                 os.replace(self.tmp, self.mcap_path)
         if self.rrd_path is not None and self.rows:
-            from logs.rerun_view import save_run_rrd
+            from yachtsim.logs.rerun_view import save_run_rrd
 
             tracks: dict[str, dict[str, np.ndarray]] = {}
             for name in self.names:

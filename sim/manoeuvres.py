@@ -13,8 +13,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG
+from yachtsim.forces.constants import DEG
 
 EVENT_FIELDS: dict[str, set[str]] = {
     "tack": {"twa_deg", "turn_rate_deg_s"},

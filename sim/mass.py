@@ -41,11 +41,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, HullParameters
-from forces.constants import RHO_WATER
-from forces.errors import UserError
-from sim.geometry import Bulb, FinStrips, HullSections, fins, hull_sections, to_body
+from yachtsim.forces.boat import Boat, HullParameters
+from yachtsim.forces.constants import RHO_WATER
+from yachtsim.forces.errors import UserError
+from yachtsim.sim.geometry import Bulb, FinStrips, HullSections, fins, hull_sections, to_body
 
 # DNV-RP-H103 (2011) App. A Table A-2: rectangular flat plate, b/a -> CA
 _DNV_BA = np.array([1.00, 1.25, 1.50, 1.59, 2.00, 2.50, 3.00, 3.17, 4.00, 5.00, 6.25, 8.00,

@@ -1,8 +1,8 @@
 """Replay of a recorded log and "what if" branches from any instant (issue 8).
 
-    from logs.imports import import_log
-    from sim.estimation import estimate_state
-    from sim.replay import recorded_run_track, branch, compare_tracks
+    from yachtsim.logs.imports import import_log
+    from yachtsim.sim.estimation import estimate_state
+    from yachtsim.sim.replay import recorded_run_track, branch, compare_tracks
 
     track, report = import_log("race.nmea")
     est = estimate_state(track)
@@ -39,11 +39,10 @@ from datetime import UTC, datetime
 from typing import Any
 
 import numpy as np
-
-from logs.imports.track import KN, Track
-from sim.estimation.kalman import EstimatedState
-from sim.estimation.manoeuvres import smoothed_twd
-from sim.estimation.true_wind import wrap_pi
+from yachtsim.logs.imports.track import KN, Track
+from yachtsim.sim.estimation.kalman import EstimatedState
+from yachtsim.sim.estimation.manoeuvres import smoothed_twd
+from yachtsim.sim.estimation.true_wind import wrap_pi
 
 _D2R = math.pi / 180.0
 WHATIFS = ("keep-heading", "keep-rudder", "tack", "gybe", "twa:DEG", "SCENARIO.toml")
@@ -163,7 +162,7 @@ def recorded_wind(est: EstimatedState, t0_s: float, duration_s: float,
 
 def make_wind_field(tws_ms: float, twd_rad: float, shifts: list, horizon_s: float,
                     step_s: float = 10.0) -> Any:
-    from forces.wind import WindField, WindShift
+    from yachtsim.forces.wind import WindField, WindShift
 
     return WindField(
         tws_ms=tws_ms, twd_rad=twd_rad, horizon_s=max(horizon_s, 1.0) + 10.0,
@@ -401,12 +400,12 @@ def branch(
 ) -> BranchResult:
     """Simulate from the estimated state at ``t0_s`` (see the module docstring)."""
     try:
-        from sim.api import BoatState, Controls, Simulation
+        from yachtsim.sim.api import BoatState, Controls, Simulation
     except ImportError as exc:
         raise ReplayError(f"the simulator (sim.api) is not available yet: {exc}") from None
     from pathlib import Path
 
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     remaining = float(track.t_s[-1] - t0_s)
     if remaining <= 0:
@@ -496,7 +495,7 @@ def branch(
     loa = boat_length_m or _boat_length(boat)
     line = None
     if start_line_latlon is not None:
-        from sim.estimation.kalman import to_local_ned
+        from yachtsim.sim.estimation.kalman import to_local_ned
 
         la = np.array([start_line_latlon[0], start_line_latlon[2]])
         lo = np.array([start_line_latlon[1], start_line_latlon[3]])

@@ -21,11 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.boat import Boat, HullParameters
-from forces.constants import DEG, RHO_WATER, G
-from sim.geometry import hull_sections
-from sim.mass import metacentre
+from yachtsim.forces.boat import Boat, HullParameters
+from yachtsim.forces.constants import DEG, RHO_WATER, G
+from yachtsim.sim.geometry import hull_sections
+from yachtsim.sim.mass import metacentre
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from forces.errors import UserError
-from sim.manoeuvres import EVENT_FIELDS
+from yachtsim.forces.errors import UserError
+from yachtsim.sim.manoeuvres import EVENT_FIELDS
 
 NUM = "number"
 POS = "positive number"

@@ -11,16 +11,15 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG, KNOT
-from forces.wind import relative_air_components, relative_air_xy1, rotation_body_to_ned
-from sim import actuators as act_mod
-from sim.autopilot import Autopilot, AutopilotGains
-from sim.autotrim import TrimTable, default_table
-from sim.dynamics import Dynamics, Env
-from sim.integrator import rk4_step
-from sim.kinematics import wrap_pi
-from sim.manoeuvres import (
+from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.forces.wind import relative_air_components, relative_air_xy1, rotation_body_to_ned
+from yachtsim.sim import actuators as act_mod
+from yachtsim.sim.autopilot import Autopilot, AutopilotGains
+from yachtsim.sim.autotrim import TrimTable, default_table
+from yachtsim.sim.dynamics import Dynamics, Env
+from yachtsim.sim.integrator import rk4_step
+from yachtsim.sim.kinematics import wrap_pi
+from yachtsim.sim.manoeuvres import (
     AP,
     FIXED,
     TABLE,
@@ -30,7 +29,7 @@ from sim.manoeuvres import (
     new_control_state,
     zigzag_rudder,
 )
-from sim.state import BoatState
+from yachtsim.sim.state import BoatState
 
 
 def fast_apparent_wind(tws, twd, eta, nu, ce) -> tuple[NDArray, NDArray]:

@@ -17,8 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from sim.dynamics import Dynamics, Env
+from yachtsim.sim.dynamics import Dynamics, Env
 
 
 @dataclass

@@ -7,10 +7,9 @@ import math
 
 import numpy as np
 import pytest
-
-from forces.aero import coefficients as co
-from forces.aero.collective import eff_span_corr, f_cdmult, kheff, twist_factor
-from forces.boat.model import RigConfig
+from yachtsim.forces.aero import coefficients as co
+from yachtsim.forces.aero.collective import eff_span_corr, f_cdmult, kheff, twist_factor
+from yachtsim.forces.boat.model import RigConfig
 
 
 def _at(table: np.ndarray, beta_deg: float) -> float:

@@ -7,9 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.aero import aero_forces_body, aero_orc, build_aero
-from forces.boat import load_boat
+from yachtsim.forces.aero import aero_forces_body, aero_orc, build_aero
+from yachtsim.forces.boat import load_boat
 
 BOATS = Path(__file__).resolve().parent.parent / "scenarios" / "boats"
 
@@ -77,8 +76,8 @@ def test_orc_fast_path_matches_vectorised(boat):
 
 
 def test_relative_wind_equals_forces_wind():
-    from forces.aero.resolution import relative_wind_xy
-    from forces.wind import apparent_wind_body
+    from yachtsim.forces.aero.resolution import relative_wind_xy
+    from yachtsim.forces.wind import apparent_wind_body
 
     rng = np.random.default_rng(3)
     n, k = 50, 4

@@ -8,13 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.aero import aero_forces_body, aero_orc, build_aero
-from forces.aero.collective import sail_set_coefficients
-from forces.boat import load_boat
-from forces.constants import RHO_AIR
-from forces.errors import UserError
-from forces.wind import apparent_wind_orc
+from yachtsim.forces.aero import aero_forces_body, aero_orc, build_aero
+from yachtsim.forces.aero.collective import sail_set_coefficients
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.constants import RHO_AIR
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.wind import apparent_wind_orc
 
 BOATS = Path(__file__).resolve().parent.parent / "scenarios" / "boats"
 
@@ -177,7 +176,7 @@ def _sweep_awa_body(m, k, awa_deg, tws=6.0, vs=3.0):
     spd = np.hypot(tru[:, 0], tru[:, 1])
     twd = np.arctan2(-tru[:, 1], -tru[:, 0])
     # tws at 10 m that gives `spd` at the reference height
-    from forces.wind import wind_at_height
+    from yachtsim.forces.wind import wind_at_height
 
     ref = spd / wind_at_height(1.0, m.z_ref_m[k])
     return aero_forces_body(m, k, 1.0, 1.0, ref, twd, e, nu, 5.0, 0.0)

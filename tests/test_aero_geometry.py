@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from forces.aero import sail_geometry as sg
+from yachtsim.forces.aero import sail_geometry as sg
 
 
 def test_girth_heights_triangle_are_quarter_points():

@@ -8,14 +8,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.aero import aero_forces_body, aero_orc, build_aero
-from forces.aero import blanketing as bkf
-from forces.aero.collective import sail_set_coefficients
-from forces.aero.spinnaker_shape import shape_power, spinnaker_constants
-from forces.boat import load_boat
-from forces.boat.model import Mizzen
-from forces.constants import KNOT
+from yachtsim.forces.aero import aero_forces_body, aero_orc, build_aero
+from yachtsim.forces.aero import blanketing as bkf
+from yachtsim.forces.aero.collective import sail_set_coefficients
+from yachtsim.forces.aero.spinnaker_shape import shape_power, spinnaker_constants
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.boat.model import Mizzen
+from yachtsim.forces.constants import KNOT
 
 BOATS = Path(__file__).resolve().parent.parent / "scenarios" / "boats"
 
@@ -105,7 +104,7 @@ def test_twist_function_and_jib_twist():
 
 
 def test_flat_min():
-    from forces.aero import flat_min
+    from yachtsim.forces.aero import flat_min
 
     assert flat_min(0.9) == pytest.approx(0.378)
 
@@ -160,7 +159,7 @@ def test_whisker_pole_and_spinnaker_flying_sets():
     k = m.sail_set_index("main+asym (flying)")
     assert m.set_kind[k] == "flying" and m.reef_min[k] == pytest.approx(0.91)
     # the flying run uses Table 5.9 at HHW/HLP = SHW/SFL
-    from forces.aero.coefficients import flying_coefficients
+    from yachtsim.forces.aero.coefficients import flying_coefficients
 
     fc = flying_coefficients(6.5 / 9.0, False)
     slot = m.slots.index("offwind")
@@ -178,7 +177,7 @@ def test_boat_without_headsail_and_without_rig():
     r = aero_orc(m, 0, 6.0, 0.8, 3.0, 0.1, 1.0, 0.5)
     assert float(r.parts["rfm"]) == 0.5  # main-only set: reef scales the mainsail
     assert float(aero_orc(m, 0, 6.0, 1.6, 3.0, 0.1, 1.0, 1.0).drive_N) > 0
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     with pytest.raises(UserError, match="rig"):
         build_aero(dataclasses.replace(b, rig=None))

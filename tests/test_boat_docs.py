@@ -5,14 +5,14 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from forces.boat.docs import TABLES, render
+from yachtsim.forces.boat.docs import TABLES, render
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "boat.md"
 
 
 def test_boat_md_is_current():
     text = DOC.read_text()
-    assert text == render(text), "docs/boat.md is stale: run `python -m forces.boat.docs`"
+    assert text == render(text), "docs/boat.md is stale: run `python -m yachtsim.forces.boat.docs`"
 
 
 def test_every_field_is_documented_with_a_unit_or_a_meaning():

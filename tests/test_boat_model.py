@@ -7,11 +7,10 @@ import math
 from pathlib import Path
 
 import pytest
-
-from forces.boat import boat_from_dict, boat_to_dict, hull_parameters, load_boat
-from forces.boat.derive import area_curve_exponent, default_crew_weight_kg, lsm_closed_form
-from forces.boat.load import dumps_toml
-from forces.errors import UserError
+from yachtsim.forces.boat import boat_from_dict, boat_to_dict, hull_parameters, load_boat
+from yachtsim.forces.boat.derive import area_curve_exponent, default_crew_weight_kg, lsm_closed_form
+from yachtsim.forces.boat.load import dumps_toml
+from yachtsim.forces.errors import UserError
 
 BOATS = Path(__file__).resolve().parents[1] / "scenarios" / "boats"
 YD41 = BOATS / "yd41.toml"

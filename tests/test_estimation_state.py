@@ -7,9 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from logs.imports import import_log
-from sim.estimation import (
+from yachtsim.logs.imports import import_log
+from yachtsim.sim.estimation import (
     SensorErrors,
     apparent_from_true,
     detect_legs,
@@ -18,7 +17,7 @@ from sim.estimation import (
     true_from_apparent,
     true_wind_errors,
 )
-from sim.estimation.synthetic import kinematic_track
+from yachtsim.sim.estimation.synthetic import kinematic_track
 
 KN = 1852 / 3600
 DATA = Path(__file__).parent / "data"
@@ -175,6 +174,7 @@ def test_merrimac_at_the_dock_is_estimated_without_crash():
     assert detect_manoeuvres(est) == []
 
 
+@pytest.mark.slow
 def test_track_made_by_our_simulator_is_recovered():
     """A 180 s beat of the YD-41 in 12 kn with one tack, from sim.api, sensor noise added
     (GPS 3 m, boat speed 0.05 kn, AWA 2 deg, heading 1 deg). The simulator's apparent wind
@@ -182,14 +182,14 @@ def test_track_made_by_our_simulator_is_recovered():
     its TWS, and in the heeled plane), so the recovered TWS reads ~0.5 kn low and TWA ~1.7 deg
     narrow even without noise: a real masthead instrument differs from 10 m wind in the
     same way; the bounds below allow that bias."""
-    pytest.importorskip("sim.api")
-    from sim.estimation.synthetic import simulated_track
+    pytest.importorskip("yachtsim.sim.api")
+    from yachtsim.sim.estimation.synthetic import simulated_track
 
     track, tru = simulated_track(seed=2)
     # the instrument leeway calibration of this boat model: the ORC lift-area lines of the
     # YD-41 give about 7.5 deg at 8 kn and 21 deg heel, K = 7.5 * 8^2 / 21 = 23 (the
     # estimator's default K = 10 is a typical masthead-instrument value)
-    from sim.estimation.kalman import EstimatorConfig
+    from yachtsim.sim.estimation.kalman import EstimatorConfig
 
     est = estimate_state(track, EstimatorConfig(leeway_k=23.0), origin=(59.47, 24.80))
     assert _rms(est.north_m - tru["north_m"]) < 1.0

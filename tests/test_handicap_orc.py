@@ -12,8 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from vpp.handicap import (
+from yachtsim.vpp.handicap import (
     all_purpose,
     cdl_m,
     compute_handicaps,
@@ -23,7 +22,7 @@ from vpp.handicap import (
     wind_average,
     windward_leeward,
 )
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 DATA = Path(__file__).parent / "data" / "orc_table_8_2.json"
 TWS = [6, 8, 10, 12, 14, 16, 20]
@@ -187,7 +186,7 @@ def test_dynamic_allowance_distribution_eq_3_14_3_15():
     """Beating credit full at the beat VMG, zero from TWA 70; running credit full at the run
     VMG, zero up to TWA 90; L/vol credit everywhere. Beating credit at 6 kn is the wetted-area
     credit alone ((20 - 6) / 14 = 1, 6/20 of the volume credit), at 20 kn the volume credit."""
-    from vpp.handicap import da_matrix
+    from yachtsim.vpp.handicap import da_matrix
 
     hin = {"imsl_m": 10.0, "volume_m3": 8.0, "wetted_area_m2": 30.0,
            "upwind_sail_area_m2": 70.0, "downwind_sail_area_m2": 150.0}

@@ -8,10 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.hydro import build_hydro, hydro_forces_body
-from forces.hydro.lift import foil_coefficients
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.hydro import build_hydro, hydro_forces_body
+from yachtsim.forces.hydro.lift import foil_coefficients
 
 BOATS = Path(__file__).resolve().parent.parent / "scenarios" / "boats"
 MIRROR_NU = np.array([1, -1, 1, -1, 1, -1.0])
@@ -133,7 +132,7 @@ def test_array_origin_matches_scalar_origin():
 
 
 def test_hull_keel_lift_reverse_of_orc_procedure():
-    from forces.hydro import hull_keel_lift, resistance_orc
+    from yachtsim.forces.hydro import hull_keel_lift, resistance_orc
 
     m = model()
     lee = np.radians([1.0, 2.0, 4.0])
@@ -160,7 +159,7 @@ def test_rudder_lift_hand_value():
 
 
 def _variants():
-    from forces.boat.model import Centreboard, TrimTab
+    from yachtsim.forces.boat.model import Centreboard, TrimTab
 
     b = load_boat(BOATS / "yd41.toml")
     cb = Centreboard(root_chord_m=0.5, tip_chord_m=0.4, span_m=1.2, kind="centreboard")
@@ -179,7 +178,7 @@ def _variants():
 
 @pytest.mark.parametrize("name", list(_variants()))
 def test_appendage_variants_run_and_mirror(name):
-    from forces.hydro import resistance_orc
+    from yachtsim.forces.hydro import resistance_orc
 
     b = _variants()[name]
     for canted in (False, True):

@@ -8,9 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.hydro import build_hydro, dsyhs, residuary, resistance_orc
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.hydro import build_hydro, dsyhs, residuary, resistance_orc
 
 ROOT = Path(__file__).resolve().parent.parent
 YD41 = ROOT / "scenarios" / "boats" / "yd41.toml"

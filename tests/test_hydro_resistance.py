@@ -9,12 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.boat.model import Propeller, TrimTab
-from forces.constants import KNOT
-from forces.hydro import COMPONENTS, build_hydro, induced, resistance_orc, transom
-from forces.hydro.rail_under import rail_under_drag
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.boat.model import Propeller, TrimTab
+from yachtsim.forces.constants import KNOT
+from yachtsim.forces.hydro import COMPONENTS, build_hydro, induced, resistance_orc, transom
+from yachtsim.forces.hydro.rail_under import rail_under_drag
 
 ROOT = Path(__file__).resolve().parent.parent
 BOATS = ROOT / "scenarios" / "boats"
@@ -160,8 +159,8 @@ def test_mhsd_reduced_draft_hand_value():
 
 
 def test_gyradius_adjustments():
-    from forces.boat.model import Mizzen
-    from forces.hydro import pitch_radius_of_gyration_m
+    from yachtsim.forces.boat.model import Mizzen
+    from yachtsim.forces.hydro import pitch_radius_of_gyration_m
 
     b = load_boat(BOATS / "yd41.toml")
     base = model()

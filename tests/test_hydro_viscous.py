@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from forces.boat.model import Propeller
-from forces.hydro import propeller, viscous
+from yachtsim.forces.boat.model import Propeller
+from yachtsim.forces.hydro import propeller, viscous
 
 
 def test_canoe_friction_line_hand_value():

@@ -7,10 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from logs.imports import ImportSetupError, import_log
-from logs.imports.csvlog import builtin_mappings, parse_mapping, read_csv
-from logs.imports.nmea import read_nmea
+from yachtsim.logs.imports import ImportSetupError, import_log
+from yachtsim.logs.imports.csvlog import builtin_mappings, parse_mapping, read_csv
+from yachtsim.logs.imports.nmea import read_nmea
 
 DATA = Path(__file__).parent / "data"
 SHARED = Path("/work/shared/data")

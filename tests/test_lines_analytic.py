@@ -6,14 +6,13 @@ import math
 
 import numpy as np
 import pytest
-
-from forces.lines.draft import f2, f3, f4, reduced_draft
-from forces.lines.hydrostatics import Plane, upright
-from forces.lines.lengths import beam_depth, lsm
-from forces.lines.lpp import default_crew_kg
-from forces.lines.offsets import OffsetsFile, Station, format_offsets, parse_offsets
-from forces.lines.stability import gz_curve
-from forces.lines.stripping import strip
+from yachtsim.forces.lines.draft import f2, f3, f4, reduced_draft
+from yachtsim.forces.lines.hydrostatics import Plane, upright
+from yachtsim.forces.lines.lengths import beam_depth, lsm
+from yachtsim.forces.lines.lpp import default_crew_kg
+from yachtsim.forces.lines.offsets import OffsetsFile, Station, format_offsets, parse_offsets
+from yachtsim.forces.lines.stability import gz_curve
+from yachtsim.forces.lines.stripping import strip
 
 L, B, T, D = 20.0, 4.0, 1.0, 3.0  # barge: length, beam, draft, depth (bottom at z = 0)
 
@@ -148,7 +147,7 @@ def test_bulb_wing_functions_and_crew_weight() -> None:
 
 
 def _keel_file(tip: list[tuple[float, float, int]]):
-    from forces.lines.offsets import OffsetsFile, Station
+    from yachtsim.forces.lines.offsets import OffsetsFile, Station
 
     hull = [(-0.45, 0.0, 0), (-0.45, 0.3, 0), (-0.2, 1.0, 0), (0.5, 1.5, 1)]
 
@@ -164,7 +163,7 @@ def _keel_file(tip: list[tuple[float, float, int]]):
 
 
 def test_winglet_bulb_and_plain_fin_detection() -> None:
-    from forces.lines.draft import bulb_wing
+    from yachtsim.forces.lines.draft import bulb_wing
 
     wing = [(-2.0, 0.0, 0), (-2.0, 0.08, 0), (-1.92, 0.5, 0), (-1.90, 0.5, 0), (-1.88, 0.06, 0)]
     bw = bulb_wing(strip(_keel_file(wing)), Plane(0.0), 1.8)

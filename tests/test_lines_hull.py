@@ -8,13 +8,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from yachtsim.forces.boat import hull_parameters, load_boat
+from yachtsim.forces.lines.lpp import Flotation, process
+from yachtsim.forces.lines.mesh import hull_mesh
+from yachtsim.forces.lines.offsets import (
+    OffsetsFile,
+    Station,
+    format_offsets,
+    parse_offsets,
+    read_offsets,
+)
+from yachtsim.forces.lines.parametric import parametric_offsets
+from yachtsim.forces.lines.stripping import strip
 
-from forces.boat import hull_parameters, load_boat
-from forces.lines.lpp import Flotation, process
-from forces.lines.mesh import hull_mesh
-from forces.lines.offsets import OffsetsFile, Station, format_offsets, parse_offsets, read_offsets
-from forces.lines.parametric import parametric_offsets
-from forces.lines.stripping import strip
 from yachtsim.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -154,7 +160,7 @@ def test_boat_with_offsets_feeds_the_boat_model() -> None:
     for k in ("lwl_m", "bwl_m", "lsm1_m"):
         assert getattr(hp, k) == pytest.approx(getattr(main, k), rel=0.06), k
     assert 2.5 < hp.btr < 9.0 and 0 < hp.mhsd_m < hp.draft_max_m
-    from forces.lines.to_boat import righting_arm_curve
+    from yachtsim.forces.lines.to_boat import righting_arm_curve
 
     gz = dict(righting_arm_curve(boat))
     for h, g in boat.stability.gz_m:  # the file's curve was computed by this code
@@ -182,6 +188,7 @@ def test_meshes_from_offsets_and_from_main_dimensions() -> None:
     assert para[1][1][:, 2].min() == pytest.approx(-yd.hull.draft_max_m, abs=0.02)
 
 
+@pytest.mark.slow
 def test_cli_json_and_text(capsys) -> None:
     rc = main(["hydrostatics", str(HULL), "--vcg-m", "-0.18", "--json"])
     assert rc == 0
@@ -211,7 +218,7 @@ def test_cli_errors_and_generate(tmp_path, capsys) -> None:
 
 
 def test_heeled_freeboard() -> None:
-    from forces.lines.lpp import heeled_freeboard
+    from yachtsim.forces.lines.lpp import heeled_freeboard
 
     r = process(read_offsets(HULL), Flotation(waterline_z_m=0.0), vcg_m=-0.18)
     up = heeled_freeboard(r, 0.0)
@@ -225,7 +232,7 @@ def test_heeled_freeboard() -> None:
 
 
 def test_heeled_parameters_match_upright_at_zero_and_narrow_with_heel() -> None:
-    from forces.lines.lpp import heeled_parameters
+    from yachtsim.forces.lines.lpp import heeled_parameters
 
     r = process(read_offsets(HULL), Flotation(displacement_kg=8300.0), vcg_m=-0.18,
                 with_gz=False)
@@ -245,8 +252,8 @@ def test_heeled_parameters_match_upright_at_zero_and_narrow_with_heel() -> None:
 def test_centreboard_deepens_mhsd_by_eqs_4_21_to_4_26() -> None:
     import tomllib
 
-    from forces.boat import boat_from_dict
-    from forces.lines.to_boat import lpp_for_boat
+    from yachtsim.forces.boat import boat_from_dict
+    from yachtsim.forces.lines.to_boat import lpp_for_boat
 
     data = tomllib.loads(ORC40_OFF.read_text())
     base = boat_from_dict(data, str(ORC40_OFF))

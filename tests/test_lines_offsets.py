@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from forces.errors import UserError
-from forces.lines.offsets import (
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.lines.offsets import (
     FT100,
     OffsetsFile,
     Station,

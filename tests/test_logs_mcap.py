@@ -12,12 +12,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from logs.errors import LogFormatError
-from logs.frames import NED_TO_ENU_XYZW, euler_to_quat, quat_mul, quat_to_euler
-from logs.mcap_reader import read_run, read_track
-from logs.mcap_writer import DEFAULT_START_EPOCH_NS, RunWriter, write_run
-from logs.meshes import Mesh, box_mesh, sail_mesh
+from yachtsim.logs.errors import LogFormatError
+from yachtsim.logs.frames import NED_TO_ENU_XYZW, euler_to_quat, quat_mul, quat_to_euler
+from yachtsim.logs.mcap_reader import read_run, read_track
+from yachtsim.logs.mcap_writer import DEFAULT_START_EPOCH_NS, RunWriter, write_run
+from yachtsim.logs.meshes import Mesh, box_mesh, sail_mesh
 
 STATE_KEYS = ("speed_kn", "heel_deg", "heading_deg", "twa_deg", "tws_kn", "awa_deg", "aws_kn",
               "leeway_deg", "rudder_deg", "north_m", "east_m")
@@ -231,7 +230,7 @@ def test_killed_writer_is_recovered(tmp_path: Path) -> None:
     p = tmp_path / "killed.mcap"
     code = textwrap.dedent(f"""
         import os, signal
-        from logs.mcap_writer import RunWriter
+        from yachtsim.logs.mcap_writer import RunWriter
         w = RunWriter({str(p)!r}, chunk_size=8 * 1024, flush_every=50)
         for i in range(4000):
             w.write_state("boat", 0.02 * i, {{"speed_kn": float(i)}})

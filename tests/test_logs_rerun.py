@@ -11,9 +11,10 @@ import pytest
 
 rr = pytest.importorskip("rerun")
 
-from logs.mcap_writer import write_run  # noqa: E402
-from logs.meshes import demo_boat_meshes  # noqa: E402
-from logs.rerun_view import LiveView, save_polar_rrd, save_run_rrd  # noqa: E402
+from yachtsim.logs.mcap_writer import write_run  # noqa: E402
+from yachtsim.logs.meshes import demo_boat_meshes  # noqa: E402
+from yachtsim.logs.rerun_view import LiveView, save_polar_rrd, save_run_rrd  # noqa: E402
+
 from yachtsim.cli.main import main  # noqa: E402
 
 

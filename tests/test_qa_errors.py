@@ -9,8 +9,8 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from yachtsim.forces.boat.load import dumps_toml
 
-from forces.boat.load import dumps_toml
 from yachtsim.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -247,7 +247,7 @@ def test_boat_with_offsets_names_the_boat_field(tmp_path, capsys) -> None:
 
 def test_view_never_replaces_its_input(tmp_path, capsys, monkeypatch) -> None:
     """Headless `view x.rrd --force` (an MCAP with an .rrd name) overwrote the input."""
-    import logs.rerun_view as rv
+    import yachtsim.logs.rerun_view as rv
 
     monkeypatch.setattr(rv, "has_display", lambda: False)
     src = tmp_path / "x.rrd"
@@ -309,6 +309,7 @@ def test_hydrostatics_file_and_generate_together(tmp_path, capsys) -> None:
     assert not (tmp_path / "g.off").exists()
 
 
+@pytest.mark.slow
 def test_replay_branch_across_a_gap_is_noted(capsys) -> None:
     """A branch compared with a recorded boat interpolated over 36 min said nothing."""
     log = str(ROOT / "tests" / "data" / "tallinn-2024-05-15-excerpt.csv")

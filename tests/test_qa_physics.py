@@ -15,12 +15,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.aero import aero_forces_body, build_aero
-from forces.boat import load_boat
-from forces.constants import KNOT
-from forces.hydro import build_hydro, hydro_forces_body, resistance_orc, righting_arm_m
-from forces.hydro.model import IMMERSION_BAND_M, _wet_span, _wet_span_scalar
+from yachtsim.forces.aero import aero_forces_body, build_aero
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.constants import KNOT
+from yachtsim.forces.hydro import build_hydro, hydro_forces_body, resistance_orc, righting_arm_m
+from yachtsim.forces.hydro.model import IMMERSION_BAND_M, _wet_span, _wet_span_scalar
 
 BOATS = Path(__file__).resolve().parents[1] / "scenarios" / "boats"
 NAMES = ("yd41", "orc40", "sportboat")

@@ -134,8 +134,7 @@ def test_balanced_vmg_counts_the_leeway() -> None:
     """Balanced TWA is from the heading; the track is `leeway` further off the wind, so
     VMG = V cos(TWA + leeway) (it was V cos(TWA): +9 % on the YD-41 beat at 12 kn)."""
     import numpy as np
-
-    from vpp.grids import solve_polar
+    from yachtsim.vpp.grids import solve_polar
 
     p = solve_polar(YD41, tws_kn=(12,), twa_deg=(90,), mode="balanced")
     b = p.beat
@@ -148,8 +147,7 @@ def test_autotrim_crew_comes_in_head_to_wind() -> None:
     """The crew is on the centreline at AWA 0 and back on the rail by AWA 10 deg, so it
     crosses during a tack (a sportboat heeled 41 deg on the new tack before)."""
     import numpy as np
-
-    from sim.autotrim import trim_table_from_points
+    from yachtsim.sim.autotrim import trim_table_from_points
 
     t = trim_table_from_points(np.radians([20.0, 60.0]), [1.0, 1.0], [1.0, 1.0], [1.0, 0.8],
                                "test")
@@ -161,8 +159,8 @@ def test_diverging_run_is_one_line_not_a_traceback() -> None:
     """dt 0.3 s makes the YD-41 tack diverge (it raised OverflowError deep in the hydro model)."""
     import warnings
 
-    from forces.errors import UserError
-    from sim.api import execute, setup_scenario
+    from yachtsim.forces.errors import UserError
+    from yachtsim.sim.api import execute, setup_scenario
 
     setup = setup_scenario(str(ROOT / "scenarios" / "tack.toml"), dt_s=0.3)
     with warnings.catch_warnings():

@@ -16,10 +16,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from sim.estimation import estimate_state
-from sim.estimation.synthetic import kinematic_track
-from sim.replay import branch
+from yachtsim.sim.estimation import estimate_state
+from yachtsim.sim.estimation.synthetic import kinematic_track
+from yachtsim.sim.replay import branch
 
 KN = 1852 / 3600
 
@@ -77,9 +76,9 @@ class _Sim:
 
 @pytest.fixture()
 def standin(monkeypatch):
-    mod = types.ModuleType("sim.api")
+    mod = types.ModuleType("yachtsim.sim.api")
     mod.Simulation, mod.Controls, mod.BoatState = _Sim, _Controls, _State
-    monkeypatch.setitem(sys.modules, "sim.api", mod)
+    monkeypatch.setitem(sys.modules, "yachtsim.sim.api", mod)
 
 
 @pytest.fixture(scope="module")
@@ -138,9 +137,9 @@ def test_cli_branch_json_has_distance_gained(standin, tmp_path, capsys):
 
     track, _ = kinematic_track(seed=4, duration_s=200.0)
     # write the synthetic log as our MCAP and replay it through the CLI
-    from logs.mcap_writer import write_run
-    from sim.estimation import estimate_state as es
-    from sim.replay import recorded_run_track
+    from yachtsim.logs.mcap_writer import write_run
+    from yachtsim.sim.estimation import estimate_state as es
+    from yachtsim.sim.replay import recorded_run_track
 
     e = es(track)
     d = recorded_run_track(track, e)
@@ -154,16 +153,16 @@ def test_cli_branch_json_has_distance_gained(standin, tmp_path, capsys):
     r = json.loads(capsys.readouterr().out)
     assert isinstance(r["distance_gained_m"], float) and abs(r["distance_gained_m"]) < 10
     assert r["branch"]["whatif"] == "keep-heading" and "course_gained_m" in r["branch"]
-    from logs.mcap_reader import read_run
+    from yachtsim.logs.mcap_reader import read_run
 
     assert set(read_run(out).tracks) == {"recorded", "simulated"}
 
 
 @pytest.fixture(scope="module")
 def simlog():
-    pytest.importorskip("sim.api")
-    from forces.boat import load_boat
-    from sim.estimation.synthetic import simulated_track
+    pytest.importorskip("yachtsim.sim.api")
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.sim.estimation.synthetic import simulated_track
 
     boat = load_boat(Path(__file__).parents[1] / "scenarios" / "boats" / "yd41.toml")
     track, truth = simulated_track(boat, duration_s=70.0, tack_times_s=(35.0,), seed=3)
@@ -215,9 +214,9 @@ def test_real_simulator_scenario_whatif(simlog, tmp_path):
 def test_cli_branch_with_start_line_and_opponent(standin, tmp_path, capsys):
     """Start line across the course 150 m north of the start; gun at 60 s."""
     import pymap3d
+    from yachtsim.logs.mcap_writer import write_run
+    from yachtsim.sim.replay import recorded_run_track
 
-    from logs.mcap_writer import write_run
-    from sim.replay import recorded_run_track
     from yachtsim.cli.main import main
 
     track, _ = kinematic_track(seed=6, duration_s=120.0, tack_times_s=(), current_n_kn=0.0,

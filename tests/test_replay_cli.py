@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from yachtsim.logs.imports import import_log
+from yachtsim.sim.estimation import estimate_state
+from yachtsim.sim.estimation.synthetic import kinematic_track
+from yachtsim.sim.replay import compare_tracks, helm_for, parse_time, recorded_wind
 
-from logs.imports import import_log
-from sim.estimation import estimate_state
-from sim.estimation.synthetic import kinematic_track
-from sim.replay import compare_tracks, helm_for, parse_time, recorded_wind
 from yachtsim.cli.main import main
 
 DATA = Path(__file__).parent / "data"
@@ -40,7 +40,7 @@ def test_replay_writes_a_run_log_the_reader_and_importer_read_back(tmp_path, cap
     assert rc == 0
     out = _json(capsys)
     assert [m["kind"] for m in out["estimation"]["manoeuvres"]] == ["tack", "tack"]
-    from logs.mcap_reader import read_run
+    from yachtsim.logs.mcap_reader import read_run
 
     run = read_run(mcap)
     rec = run.tracks["recorded"]
@@ -69,7 +69,7 @@ def test_replay_with_a_recorded_opponent_on_the_same_timeline(tmp_path, capsys):
     out = _json(capsys)
     # 2023-09-27 14:31:56 UTC minus 2024-05-08 15:38:37 UTC
     assert out["opponent"]["time_offset_s"] == pytest.approx(1695825116 - 1715182717)
-    from logs.mcap_reader import read_run
+    from yachtsim.logs.mcap_reader import read_run
 
     assert set(read_run(mcap).tracks) == {"recorded", "opponent"}
 
@@ -126,7 +126,7 @@ def test_helm_choices_and_recorded_wind():
     assert h.target_rad == pytest.approx(np.radians(50.0))
     assert helm_for("twa:-150", track, est, 100.0).path == "gybe"  # 42 + 150 > 180: via 180
     assert helm_for("twa:-30", track, est, 100.0).path == "tack"
-    from sim.replay import ReplayError
+    from yachtsim.sim.replay import ReplayError
 
     with pytest.raises(ReplayError, match="downwind|upwind"):
         helm_for("gybe", track, est, 100.0)

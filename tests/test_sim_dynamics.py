@@ -7,13 +7,12 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.constants import KNOT, G
-from forces.wind import WindField
-from sim.api import make_env
-from sim.dynamics import DynOptions, Env, build_dynamics, coriolis_exact
-from sim.integrator import rk4_step
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.constants import KNOT, G
+from yachtsim.forces.wind import WindField
+from yachtsim.sim.api import make_env
+from yachtsim.sim.dynamics import DynOptions, Env, build_dynamics, coriolis_exact
+from yachtsim.sim.integrator import rk4_step
 
 BOAT = "scenarios/boats/yd41.toml"
 

@@ -13,6 +13,7 @@ from yachtsim.cli.main import main
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
     scn = tmp_path / "short.toml"
     text = (ROOT / "scenarios" / "tack.toml").read_text()
@@ -22,7 +23,7 @@ def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
     rc = main(["run", str(scn), "-o", str(out), "--rerun", str(rrd), "--json"])
     capsys.readouterr()
     assert rc in (0, 1) and out.exists() and rrd.exists()
-    from logs.mcap_reader import read_run
+    from yachtsim.logs.mcap_reader import read_run
 
     d = read_run(out)
     meshes = {m.name: m for m in d.meshes["boat"]}

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from yachtsim.forces.constants import KNOT
+from yachtsim.sim.api import execute, setup_scenario
+from yachtsim.sim.ensemble import run_ensemble
+from yachtsim.sim.scenario import scenario_from_dict
 
-from forces.constants import KNOT
-from sim.api import execute, setup_scenario
-from sim.ensemble import run_ensemble
-from sim.scenario import scenario_from_dict
 from yachtsim.cli.main import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -57,7 +57,7 @@ def test_prescribed_rudder_from_a_csv_log(tmp_path):
                  'dt_s = 0.05\ncontroller = "prescribed"\n[wind]\ntws_kn = 12.0\n'
                  '[initial]\ntwa_deg = 40.0\nsail_set = "main+jib"\n'
                  f'[prescribed]\nlog = "{log.name}"\n')
-    from sim.scenario import load_scenario
+    from yachtsim.sim.scenario import load_scenario
 
     r = execute(setup_scenario(load_scenario(p)))
     t = r.records["t_s"][:, 0]
@@ -66,6 +66,7 @@ def test_prescribed_rudder_from_a_csv_log(tmp_path):
     assert r.records["twa_deg"][-1, 0] > 40.0  # bore away (negative rudder on stbd tack)
 
 
+@pytest.mark.slow
 def test_ensemble_members_differ_and_report_per_member():
     e = run_ensemble(scn({
         "duration_s": 20.0, "wind": {"tws_kn": 12.0},

@@ -8,11 +8,10 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.constants import RHO_WATER
-from sim.dynamics import build_dynamics
-from sim.mass import lamb_k, lewis_coefficients, plate_ca
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.constants import RHO_WATER
+from yachtsim.sim.dynamics import build_dynamics
+from yachtsim.sim.mass import lamb_k, lewis_coefficients, plate_ca
 
 BOAT = "scenarios/boats/yd41.toml"
 
@@ -101,7 +100,7 @@ def test_restoring_matches_gz_input_and_hydrostatics():
 
 
 def test_canting_keel_righting_moment_hand_value():
-    from sim.restoring import restoring_tau
+    from yachtsim.sim.restoring import restoring_tau
 
     b = load_boat(BOAT)
     keel = dataclasses.replace(b.keel, max_cant_deg=40.0, ballast_kg=2500.0)
@@ -116,6 +115,6 @@ def test_canting_keel_righting_moment_hand_value():
     k1 = restoring_tau(rs, eta, 0.0, math.radians(30.0))[0, 3]
     assert k1 - k0 == pytest.approx(2500 * 9.80665 * 1.615 * 0.5, rel=1e-9)
     # the cant actuator's range comes from keel.max_cant_deg
-    from sim.actuators import default_specs
+    from yachtsim.sim.actuators import default_specs
 
     assert default_specs(d.boat)["cant"].hi == pytest.approx(math.radians(40.0))

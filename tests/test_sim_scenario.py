@@ -6,13 +6,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.constants import DEG
-from forces.errors import UserError
-from sim.actuators import ActuatorSpec, advance
-from sim.autopilot import Autopilot, AutopilotGains
-from sim.realtime import Pacer
-from sim.scenario import scenario_from_dict, validate
+from yachtsim.forces.constants import DEG
+from yachtsim.forces.errors import UserError
+from yachtsim.sim.actuators import ActuatorSpec, advance
+from yachtsim.sim.autopilot import Autopilot, AutopilotGains
+from yachtsim.sim.realtime import Pacer
+from yachtsim.sim.scenario import scenario_from_dict, validate
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -130,8 +129,8 @@ def test_single_boat_autopilot_path_equals_batched_path():
 
 
 def test_single_boat_apparent_wind_path_equals_batched_path():
-    from forces.wind import apparent_wind_body, awa_aws_from_relative
-    from sim.simulation import fast_apparent_wind
+    from yachtsim.forces.wind import apparent_wind_body, awa_aws_from_relative
+    from yachtsim.sim.simulation import fast_apparent_wind
 
     rng = np.random.default_rng(0)
     eta = rng.standard_normal((3, 6)) * 0.3

@@ -8,10 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.constants import DEG, KNOT
-from sim.api import execute, setup_scenario
-from sim.scenario import load_scenario, scenario_from_dict
+from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.sim.api import execute, setup_scenario
+from yachtsim.sim.scenario import load_scenario, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -54,9 +53,9 @@ def test_vpp_balanced_state_balances_the_simulator_forces():
     # sway and roll equations vanish at the VPP balanced solution (same force models, same
     # signs); the yaw and pitch balance differ by design (Munk moment, earth-vertical yaw axis
     # of the VPP, free pitch here), see docs/sim.md
-    from forces.wind import WindField
-    from sim.api import _vpp_steady_one, make_env, vpp_forces
-    from sim.dynamics import DynOptions, build_dynamics
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import _vpp_steady_one, make_env, vpp_forces
+    from yachtsim.sim.dynamics import DynOptions, build_dynamics
 
     boat = steady_run().setup.boat
     bf = vpp_forces(boat)
@@ -82,6 +81,7 @@ def test_vpp_balanced_state_balances_the_simulator_forces():
     assert abs(tau[0, 3]) < 2e-3 * w * 1.0  # below 130 N m against RM ~ 45 000 N m
 
 
+@pytest.mark.slow
 def test_released_from_rest_converges_to_steady_state():
     s = scn({"duration_s": 90.0, "wind": {"tws_kn": 12.0},
              "initial": {"mode": "rest", "twa_deg": 50.0, "sail_set": "main+jib"}})
@@ -110,7 +110,7 @@ def test_tow_release_deceleration_matches_resistance_curve():
     x[:, 2] = d.restoring.down0_m
     x[:, 6] = us
     act = {k: np.repeat(v[:1], us.size) for k, v in setup.sim.state.act.items()}
-    from sim.dynamics import Env
+    from yachtsim.sim.dynamics import Env
 
     env_n = Env(env.wind, n=us.size, tws_scale=np.ones(us.size),
                 twd_offset_rad=np.zeros(us.size), current_ned_ms=np.zeros((us.size, 3)))

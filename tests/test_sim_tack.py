@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from yachtsim.sim.api import execute, setup_scenario
+from yachtsim.sim.scenario import scenario_from_dict
 
-from sim.api import execute, setup_scenario
-from sim.scenario import scenario_from_dict
 from yachtsim.cli.main import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -49,6 +49,7 @@ def test_tack_turns_through_twice_the_beat_angle_with_loss_and_recovery():
     assert r.summary["distance_lost_m"][0] > 0.0
 
 
+@pytest.mark.slow
 def test_port_and_starboard_tacks_are_mirror_images():
     a = tack("beat").records
     b = tack("-beat").records
@@ -66,6 +67,7 @@ def test_same_inputs_give_same_numbers():
         assert np.array_equal(r1.records[k], r2.records[k]), k
 
 
+@pytest.mark.slow
 def test_cli_run_json_log_and_overwrite_refusal(tmp_path, capsys, monkeypatch):
     p = tmp_path / "short.toml"
     p.write_text(
@@ -80,7 +82,7 @@ def test_cli_run_json_log_and_overwrite_refusal(tmp_path, capsys, monkeypatch):
     assert obj["gates"] == {"head_to_wind": True, "peak_heel_max_deg": True}
     assert isinstance(obj["distance_lost_m"], float)
     assert out.exists() and out.stat().st_size > 1000
-    from logs.mcap_reader import read_track
+    from yachtsim.logs.mcap_reader import read_track
 
     tr = read_track(out)["boat"]
     assert tr["t_s"][-1] == pytest.approx(14.0)

@@ -8,12 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.boat import load_boat
-from forces.boat.model import Stability
-from forces.constants import KNOT
-from forces.hydro import build_hydro, righting_arm_m, righting_moment
-from forces.stability import default_rm1_kgm
+from yachtsim.forces.boat import load_boat
+from yachtsim.forces.boat.model import Stability
+from yachtsim.forces.constants import KNOT
+from yachtsim.forces.hydro import build_hydro, righting_arm_m, righting_moment
+from yachtsim.forces.stability import default_rm1_kgm
 
 BOATS = Path(__file__).resolve().parent.parent / "scenarios" / "boats"
 G = 9.80665
@@ -82,7 +81,7 @@ def test_default_rm_4_33_hand_value():
     #     + a4*3.4662/1.822154 = 0.00292165 ; RM1 = 1.05575 * x * 6500 * 11.534721 = 231.2651 kg m
     b = dataclasses.replace(yd41(), stability=Stability())
     m = build_hydro(b)
-    from forces.boat import hull_parameters
+    from yachtsim.forces.boat import hull_parameters
 
     assert default_rm1_kgm(hull_parameters(b), 99.082, 9.992419) == pytest.approx(231.2651,
                                                                                    rel=1e-5)
@@ -114,8 +113,8 @@ def test_canting_keel_and_dss():
 def test_vcg_gives_gm_from_main_dimensions():
     # I_T = (0.096 + 0.89*0.711173^2)/12 * 11.9 * 3.18^3 = 0.0455111*11.9*32.1574 = 17.4159 m^4
     # BM = 17.4159/6.05 = 2.87866 ; KB = -0.424*0.40 = -0.1696 ; GM = 2.70906 - VCG(0.3)
-    from forces.boat import hull_parameters
-    from forces.stability.righting import metacentric_height_m
+    from yachtsim.forces.boat import hull_parameters
+    from yachtsim.forces.stability.righting import metacentric_height_m
 
     hp = hull_parameters(yd41())
     assert metacentric_height_m(hp, 0.3) == pytest.approx(2.40906, rel=1e-4)
@@ -136,7 +135,7 @@ def test_water_ballast_run():
     assert float(rm1.ballast_Nm) == pytest.approx(
         400 * 0.9 * 2.033395 * G * math.cos(math.radians(20)), rel=2e-4)
     assert float(rm0.ballast_Nm) == 0.0
-    from forces.hydro import resistance_orc
+    from yachtsim.forces.hydro import resistance_orc
 
     r0 = resistance_orc(m0, 3.5, 0.3, 4000.0, 6.0).components["residuary_canoe"]
     r1 = resistance_orc(m1, 3.5, 0.3, 4000.0, 6.0).components["residuary_canoe"]

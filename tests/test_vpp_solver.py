@@ -7,11 +7,10 @@ import math
 import numpy as np
 import pytest
 from test_vpp_standin import StandIn
-
-from forces.constants import DEG, KNOT
-from vpp.equilibrium import Equilibrium, spinnaker_heel_penalty_N
-from vpp.grids import solve_polar, steady_state, trim_table
-from vpp.optimise import objective
+from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.vpp.equilibrium import Equilibrium, spinnaker_heel_penalty_N
+from yachtsim.vpp.grids import solve_polar, steady_state, trim_table
+from yachtsim.vpp.optimise import objective
 
 
 @pytest.fixture(scope="module")
@@ -151,8 +150,14 @@ class _Broken(StandIn):
 
 
 def test_non_converged_points_are_flagged_everywhere():
-    from vpp.exports import certificate_text, csv_text, expedition_text, orc_data_vpp, pol_text
-    from vpp.handicap import compute_handicaps
+    from yachtsim.vpp.exports import (
+        certificate_text,
+        csv_text,
+        expedition_text,
+        orc_data_vpp,
+        pol_text,
+    )
+    from yachtsim.vpp.handicap import compute_handicaps
 
     p = solve_polar(_Broken(), tws_kn=(12, 20), twa_deg=(52, 60, 90))
     assert p.converged.tolist() == [[True, True, True], [False, False, True]]
@@ -187,7 +192,7 @@ def test_chunked_grid_matches_one_batch_and_reports_progress():
 
 
 def test_json_round_trip(polar):
-    from vpp.polar import Polar
+    from yachtsim.vpp.polar import Polar
 
     d = polar.to_json_dict()
     q = Polar.from_json_dict(d)
@@ -202,7 +207,7 @@ def test_unstable_low_speed_root_is_not_a_solution():
     has a second, statically unstable root (more speed -> more drive than drag). A solve
     that lands there reports ``unstable``; a converged point always has d(drive-drag)/dV < 0
     and d(HM-RM)/dphi < 0."""
-    from vpp.equilibrium import UNSTABLE
+    from yachtsim.vpp.equilibrium import UNSTABLE
 
     m = StandIn()
     eq = Equilibrium(m, "orc")

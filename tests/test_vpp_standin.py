@@ -12,10 +12,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from forces.constants import RHO_AIR, RHO_WATER, G
-from forces.wind import apparent_wind_orc
-from vpp.model import BodyTerms, OrcTerms
+from yachtsim.forces.constants import RHO_AIR, RHO_WATER, G
+from yachtsim.forces.wind import apparent_wind_orc
+from yachtsim.vpp.model import BodyTerms, OrcTerms
 
 AREA = np.array([100.0, 180.0])
 ZCE = np.array([7.5, 9.0])

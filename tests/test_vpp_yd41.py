@@ -7,8 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from forces.constants import DEG, KNOT
+from yachtsim.forces.constants import DEG, KNOT
 
 BOAT = str(Path(__file__).parents[1] / "scenarios" / "boats" / "yd41.toml")
 
@@ -31,8 +30,8 @@ def polar_json(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def model():
-    from forces.boat import load_boat
-    from vpp.model import BoatForces
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.vpp.model import BoatForces
 
     return BoatForces(load_boat(BOAT))
 
@@ -81,7 +80,7 @@ def test_physical_trends(polar_json):
 
 
 def test_balanced_mirror_and_close_to_orc(model):
-    from vpp.grids import steady_state
+    from yachtsim.vpp.grids import steady_state
 
     a = steady_state(model, 12 * KNOT, 60 * DEG, mode="balanced")
     b = steady_state(model, 12 * KNOT, -60 * DEG, mode="balanced")
@@ -98,10 +97,12 @@ def test_balanced_mirror_and_close_to_orc(model):
     assert abs(a.heel_rad - o.heel_rad) < 5 * DEG
 
 
+@pytest.mark.slow
 def test_exports_and_cli_outputs(tmp_path, capsys, polar_json):
-    from vpp.exports import orc_data_vpp, pol_text
-    from vpp.handicap import compute_handicaps
-    from vpp.polar import Polar
+    from yachtsim.vpp.exports import orc_data_vpp, pol_text
+    from yachtsim.vpp.handicap import compute_handicaps
+    from yachtsim.vpp.polar import Polar
+
     from yachtsim.cli.main import main
 
     p = Polar.from_json_dict(polar_json)
@@ -144,8 +145,8 @@ def test_certificate_cli(capsys):
 
 
 def test_vmc(polar_json):
-    from vpp.polar import Polar
-    from vpp.vmc import vmc
+    from yachtsim.vpp.polar import Polar
+    from yachtsim.vpp.vmc import vmc
 
     p = Polar.from_json_dict(polar_json)
     r = vmc(p, 12.0, [0.0, 90.0, 180.0])
@@ -159,8 +160,8 @@ def test_vmc(polar_json):
 def test_gale_upwind_needs_and_finds_depowering(model):
     """At 25 kn and 45 deg the full-power boat has no equilibrium (heeling moment above the
     righting moment at every heel): the de-powered starts find one, well de-powered."""
-    from vpp.equilibrium import Equilibrium
-    from vpp.grids import steady_state
+    from yachtsim.vpp.equilibrium import Equilibrium
+    from yachtsim.vpp.grids import steady_state
 
     eq = Equilibrium(model, "orc")
     c = np.array([[1.0, 1.0, 1.0, 45 * DEG]] * 4)
@@ -175,8 +176,8 @@ def test_gale_upwind_needs_and_finds_depowering(model):
 def test_boat_without_spinnaker_uses_jib_downwind():
     """'jib downwind' is a sail set only for boats without spinnaker (the issue), and never
     below its smallest TWA (aero twa_min_rad, 60 deg)."""
-    from forces.boat import boat_from_dict, boat_to_dict, load_boat
-    from vpp.grids import solve_polar
+    from yachtsim.forces.boat import boat_from_dict, boat_to_dict, load_boat
+    from yachtsim.vpp.grids import solve_polar
 
     d = boat_to_dict(load_boat(BOAT))
     d["spinnakers"] = []
@@ -192,9 +193,9 @@ def test_boat_without_spinnaker_uses_jib_downwind():
 def test_orc_equations_recomputed_from_the_force_functions(polar_json, model):
     """At the 12 kn / 52 deg optimum: FRA = FRW (eq. 3.1) and HMA + RM4 FHA = RM (3.4-3.5),
     with RM4 = 0.43 Tmax (eq. 4.29) = 0.43 * 2.30 = 0.989 m, recomputed directly."""
-    from forces.aero import aero_orc
-    from forces.hydro import resistance_orc
-    from forces.stability import righting_moment
+    from yachtsim.forces.aero import aero_orc
+    from yachtsim.forces.hydro import resistance_orc
+    from yachtsim.forces.stability import righting_moment
 
     d = polar_json
     i, j = 3, 0

@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from forces.constants import KNOT
-from forces.wind import (
+from yachtsim.forces.constants import KNOT
+from yachtsim.forces.wind import (
     WindField,
     WindShift,
     apparent_wind_body,

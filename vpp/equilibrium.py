@@ -25,9 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG, G
-from vpp.model import KIND_SPINNAKER, VPPModel, hull_speed_ms
+from yachtsim.forces.constants import DEG, G
+from yachtsim.vpp.model import KIND_SPINNAKER, VPPModel, hull_speed_ms
 
 Arr = NDArray[np.float64]
 

@@ -14,8 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 NC = "nc"
 
@@ -184,7 +183,8 @@ def certificate_text(p: Polar, h: dict[str, Any]) -> str:
 def write_polar_file(p: Polar, path: str | Path, force: bool = False) -> Path:
     """Write ``p`` as JSON / CSV / .pol / .exp.txt (Expedition rows) / .txt (certificate),
     chosen by the file name."""
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
+
     from yachtsim.cli.common import check_output_path, write_text_atomic
 
     path = Path(path)
@@ -198,7 +198,7 @@ def write_polar_file(p: Polar, path: str | Path, force: bool = False) -> Path:
     elif path.name.lower().endswith(".exp.txt"):
         text = expedition_text(p)
     elif ext == ".txt":
-        from vpp.handicap import compute_handicaps
+        from yachtsim.vpp.handicap import compute_handicaps
 
         text = certificate_text(p, compute_handicaps(p))
     else:

@@ -18,10 +18,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG, KNOT
-from forces.errors import UserError
-from vpp.equilibrium import (
+from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.forces.errors import UserError
+from yachtsim.vpp.equilibrium import (
     CONVERGED,
     STATUS_NAMES,
     Equilibrium,
@@ -29,8 +28,8 @@ from vpp.equilibrium import (
     leeway_from_body,
     speed_ms,
 )
-from vpp.model import KIND_JIB_DOWNWIND, KIND_SPINNAKER, KIND_UPWIND, BoatForces, VPPModel
-from vpp.optimise import (
+from yachtsim.vpp.model import KIND_JIB_DOWNWIND, KIND_SPINNAKER, KIND_UPWIND, BoatForces, VPPModel
+from yachtsim.vpp.optimise import (
     DEFAULT_STARTS,
     H0,
     N_CONTROLS,
@@ -40,7 +39,7 @@ from vpp.optimise import (
     optimality_gain,
     optimise,
 )
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 Arr = NDArray[np.float64]
 
@@ -59,7 +58,7 @@ def as_model(boat: Any) -> VPPModel:
     if hasattr(boat, "orc") and hasattr(boat, "sail_sets"):
         return boat
     if isinstance(boat, str | Path):
-        from forces.boat import load_boat
+        from yachtsim.forces.boat import load_boat
 
         boat = load_boat(boat)
     return BoatForces(boat)
@@ -155,8 +154,8 @@ the others are reported as ``skipped`` (they cannot be the best)."""
 
 def _merge_skipped(rb: Any, kidx: NDArray[np.int64], n: int, c_all: Arr, x_all: Arr) -> Any:
     """Full-size optimisation result with the points not in ``kidx`` marked skipped."""
-    from vpp.equilibrium import SKIPPED, Solution
-    from vpp.optimise import OptResult
+    from yachtsim.vpp.equilibrium import SKIPPED, Solution
+    from yachtsim.vpp.optimise import OptResult
 
     c = c_all.copy()
     x = x_all.copy()
@@ -426,7 +425,7 @@ def handicap_inputs(model: VPPModel) -> dict[str, Any]:
     hp = getattr(model, "hp", None)
     if boat is None or hp is None:
         return {}
-    from vpp.handicap import boat_handicap_inputs
+    from yachtsim.vpp.handicap import boat_handicap_inputs
 
     return boat_handicap_inputs(boat, hp, getattr(model, "aero", None))
 

@@ -41,8 +41,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 Arr = NDArray[np.float64]
 
@@ -322,8 +321,8 @@ def _gph(tws: Arr, twa: Arr, speed: Arr, bang: Arr, bvmg: Arr, rang: Arr, rvmg: 
 
 def boat_handicap_inputs(boat: Any, hp: Any, aero: Any = None) -> dict[str, Any]:
     """The declarations and dimensions chapter 8 needs, from a boat (for the polar JSON)."""
-    from forces.boat import crew_weight_kg
-    from forces.boat.derive import default_crew_weight_kg
+    from yachtsim.forces.boat import crew_weight_kg
+    from yachtsim.forces.boat.derive import default_crew_weight_kg
 
     rig = boat.rig
     areas = getattr(aero, "sail_areas_m2", None) if aero is not None else None

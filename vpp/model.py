@@ -23,8 +23,7 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import G
+from yachtsim.forces.constants import G
 
 Arr = NDArray[np.float64]
 
@@ -122,9 +121,9 @@ class BoatForces:
     earth vertical: pitch trim takes the rest) or "body" (body-axis Y and N)."""
 
     def __init__(self, boat: Any, aero: Any = None, hydro: Any = None) -> None:
-        from forces.aero import build_aero
-        from forces.boat import hull_parameters
-        from forces.hydro import build_hydro
+        from yachtsim.forces.aero import build_aero
+        from yachtsim.forces.boat import hull_parameters
+        from yachtsim.forces.hydro import build_hydro
 
         self.boat = boat
         self.hp = hull_parameters(boat)
@@ -163,9 +162,9 @@ class BoatForces:
     # -- ORC two-equation view ------------------------------------------------------------
     def orc(self, sail_set: Any, tws_ms: Arr, twa_rad: Arr, vs_ms: Arr, heel_rad: Arr,
             flat: Arr, reef: Arr, crew: Arr) -> OrcTerms:
-        from forces.aero import aero_orc
-        from forces.hydro import resistance_orc
-        from forces.stability import righting_moment
+        from yachtsim.forces.aero import aero_orc
+        from yachtsim.forces.hydro import resistance_orc
+        from yachtsim.forces.stability import righting_moment
 
         twa = np.abs(_arr(twa_rad))
         a = aero_orc(self.aero, sail_set, tws_ms, twa, vs_ms, heel_rad, flat, reef)
@@ -182,9 +181,9 @@ class BoatForces:
     # -- body axes (balanced mode) --------------------------------------------------------
     def body(self, sail_set: Any, tws_ms: Arr, twa_rad: Arr, u_ms: Arr, v_ms: Arr,
              phi_rad: Arr, rudder_rad: Arr, flat: Arr, reef: Arr, crew: Arr) -> BodyTerms:
-        from forces.aero import aero_forces_body
-        from forces.hydro import hydro_forces_body
-        from forces.stability import righting_moment
+        from yachtsim.forces.aero import aero_forces_body
+        from yachtsim.forces.hydro import hydro_forces_body
+        from yachtsim.forces.stability import righting_moment
 
         twa = _arr(twa_rad)
         u, v, phi = _arr(u_ms), _arr(v_ms), _arr(phi_rad)

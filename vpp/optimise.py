@@ -33,9 +33,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.constants import DEG
-from vpp.equilibrium import (
+from yachtsim.forces.constants import DEG
+from yachtsim.vpp.equilibrium import (
     CONVERGED,
     SKIPPED,
     Equilibrium,

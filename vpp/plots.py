@@ -8,8 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 
 def _plt():
@@ -34,7 +33,7 @@ def _save(plt, fig, path: str | Path) -> Path:  # noqa: ANN001
 
 def polar_png(p: Polar, path: str | Path) -> Path:
     """Boat speed vs TWA per TWS (starboard half), beat and run points marked."""
-    from vpp.vmc import splined_speeds
+    from yachtsim.vpp.vmc import splined_speeds
 
     plt = _plt()
     fig = plt.figure(figsize=(7, 8))

@@ -16,8 +16,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from forces.errors import UserError
+from yachtsim.forces.errors import UserError
 
 Arr = NDArray[np.float64]
 

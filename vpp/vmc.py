@@ -18,8 +18,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from vpp.polar import Polar
+from yachtsim.vpp.polar import Polar
 
 Arr = NDArray[np.float64]
 
@@ -28,7 +27,7 @@ def splined_speeds(polar: Polar, tws_kn: float, step_deg: float = 2.0
                    ) -> tuple[Arr, Arr]:
     """(angles_deg, speeds_kn) of the splined polar at ``tws_kn`` from the beat to the run
     angle every ``step_deg`` (linear interpolation between the polar's TWS rows)."""
-    from vpp.handicap import _spline
+    from yachtsim.vpp.handicap import _spline
 
     tws = np.asarray(polar.tws_kn, dtype=float)
     if not (tws.min() - 1e-9 <= tws_kn <= tws.max() + 1e-9):

@@ -5,8 +5,8 @@
 See ``docs/aero.md``.
 """
 
-from forces.aero.depowering import flat_min
-from forces.aero.model import AeroModel, build_aero
-from forces.aero.resolution import AeroResult, aero_forces_body, aero_orc
+from yachtsim.forces.aero.depowering import flat_min
+from yachtsim.forces.aero.model import AeroModel, build_aero
+from yachtsim.forces.aero.resolution import AeroResult, aero_forces_body, aero_orc
 
 __all__ = ["AeroModel", "AeroResult", "aero_forces_body", "aero_orc", "build_aero", "flat_min"]

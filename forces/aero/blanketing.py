@@ -16,8 +16,7 @@ Reading of the printed formulas (two deviations, both for continuity):
 from __future__ import annotations
 
 import numpy as np
-
-from forces.aero.coefficients import AWA_GRID_DEG
+from yachtsim.forces.aero.coefficients import AWA_GRID_DEG
 
 
 def _cubic(beta: np.ndarray) -> np.ndarray:

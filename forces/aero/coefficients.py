@@ -12,8 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.boat.model import RigConfig
+from yachtsim.forces.boat.model import RigConfig
 
 AWA_GRID_DEG = np.arange(0.0, 181.0, 1.0)
 """Common AWA grid of every coefficient table, degrees."""

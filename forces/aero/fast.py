@@ -15,12 +15,12 @@ from bisect import bisect_right
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from forces.aero.collective import F_CDMULT, FLAT_TABLE
-from forces.constants import KNOT, RHO_AIR
-from forces.wind import Z0_M, Z_MIN_M, ZREF_M
+from yachtsim.forces.aero.collective import F_CDMULT, FLAT_TABLE
+from yachtsim.forces.constants import KNOT, RHO_AIR
+from yachtsim.forces.wind import Z0_M, Z_MIN_M, ZREF_M
 
 if TYPE_CHECKING:  # pragma: no cover
-    from forces.aero.model import AeroModel
+    from yachtsim.forces.aero.model import AeroModel
 
 _FLAT = [float(x) for x in FLAT_TABLE]
 _FCD = [float(x) for x in F_CDMULT]

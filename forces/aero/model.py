@@ -30,10 +30,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-
-from forces.aero import blanketing as bkf
-from forces.aero import sail_geometry as sg
-from forces.aero.coefficients import (
+from yachtsim.forces.aero import blanketing as bkf
+from yachtsim.forces.aero import sail_geometry as sg
+from yachtsim.forces.aero.coefficients import (
     AWA_GRID_DEG,
     SailCoefficients,
     flying_coefficients,
@@ -43,18 +42,18 @@ from forces.aero.coefficients import (
     spinnaker_coefficients,
     table_cell,
 )
-from forces.aero.collective import kheff_table
-from forces.aero.depowering import (
+from yachtsim.forces.aero.collective import kheff_table
+from yachtsim.forces.aero.depowering import (
     JIB_KNEE_LPG_OVER_J,
     MIN_JIB_LPG_OVER_J,
     REEF_MIN_FLYING,
     spinnaker_reef_min,
 )
-from forces.aero.spinnaker_shape import spinnaker_constants
-from forces.aero.windage import DEFAULT_RIGGING_WEIGHT_PER_KG, WindageModel, build_windage
-from forces.boat.model import Boat
-from forces.constants import G
-from forces.errors import UserError
+from yachtsim.forces.aero.spinnaker_shape import spinnaker_constants
+from yachtsim.forces.aero.windage import DEFAULT_RIGGING_WEIGHT_PER_KG, WindageModel, build_windage
+from yachtsim.forces.boat.model import Boat
+from yachtsim.forces.constants import G
+from yachtsim.forces.errors import UserError
 
 SLOTS = ("main", "headsail", "offwind", "mizzen", "mizzen_staysail")
 MODE_CONST, MODE_MAIN, MODE_REEF, MODE_JIB = 0, 1, 2, 3
@@ -208,7 +207,7 @@ def build_aero(boat: Boat) -> AeroModel:
     lsm1 = loa = lwl = beam = disp = None
     n_crew = 6.0
     try:
-        from forces.boat.derive import default_crew_weight_kg, hull_parameters
+        from yachtsim.forces.boat.derive import default_crew_weight_kg, hull_parameters
 
         hp = hull_parameters(boat)
         loa, lwl, beam, disp, lsm1 = hp.loa_m, hp.lwl_m, hp.beam_max_m, hp.displacement_kg, \
@@ -536,7 +535,7 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
         any_spinnaker=bool(arr["sm"].any()), p_m=p, bas_m=bas, i_m=i_m, ig_m=ig, j_m=j,
         hbi_m=hbi, roach=roach, fractionality=frac, a_fore_m2=a_fore, x_mast_m=x_mast,
         kheff_tab=kheff_table(), windage=windage, info=info)
-    from forces.aero.fast import fast_tables
+    from yachtsim.forces.aero.fast import fast_tables
 
     object.__setattr__(model, "fast", fast_tables(model))
     return model

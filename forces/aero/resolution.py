@@ -26,14 +26,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from forces.aero.collective import sail_set_coefficients
-from forces.aero.fast import body_scalar, orc_scalar
-from forces.aero.model import AeroModel
-from forces.aero.windage import ELEMENTS, drag_area, element_state
-from forces.constants import RHO_AIR
-from forces.errors import UserError
-from forces.wind import apparent_wind_orc, relative_air_components
+from yachtsim.forces.aero.collective import sail_set_coefficients
+from yachtsim.forces.aero.fast import body_scalar, orc_scalar
+from yachtsim.forces.aero.model import AeroModel
+from yachtsim.forces.aero.windage import ELEMENTS, drag_area, element_state
+from yachtsim.forces.constants import RHO_AIR
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.wind import apparent_wind_orc, relative_air_components
 
 _R2D = 180.0 / np.pi
 

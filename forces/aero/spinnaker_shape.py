@@ -20,8 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.constants import KNOT
+from yachtsim.forces.constants import KNOT
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,8 @@
 """Boat data model: frozen dataclasses, TOML loader with validation, derived hull parameters."""
 
-from forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
-from forces.boat.load import boat_from_dict, boat_to_dict, load_boat
-from forces.boat.model import (
+from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
+from yachtsim.forces.boat.load import boat_from_dict, boat_to_dict, load_boat
+from yachtsim.forces.boat.model import (
     Boat,
     Centreboard,
     Crew,

@@ -44,10 +44,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-
-from forces.boat.model import Boat
-from forces.constants import RHO_WATER
-from forces.errors import UserError
+from yachtsim.forces.boat.model import Boat
+from yachtsim.forces.constants import RHO_WATER
+from yachtsim.forces.errors import UserError
 
 
 @dataclass(frozen=True)
@@ -129,7 +128,7 @@ def hull_parameters(boat: Boat) -> HullParameters:
 
 def _from_offsets(boat: Boat) -> HullParameters:
     try:
-        from forces.lines.to_boat import hull_parameters_from_offsets
+        from yachtsim.forces.lines.to_boat import hull_parameters_from_offsets
     except ImportError:
         raise UserError(f"{boat.source_file}: hull.offsets_file = {boat.hull.offsets_file!r}: "
                         "offsets processing is not available in this build") from None
@@ -204,7 +203,7 @@ def main_dimension_parameters(boat: Boat) -> HullParameters:
     if h.mhsd_m is not None:
         mhsd = h.mhsd_m
     else:
-        from forces.lines.draft import reduced_draft
+        from yachtsim.forces.lines.draft import reduced_draft
 
         mhsd = 0.92 * float(reduced_draft(np.array(tmax), np.array(ams1), btr))
     given_lpp = all(getattr(h, k) is not None for k in ("lsm0_m", "lsm1_m", "b_eff_m", "t_eff_m"))

@@ -18,8 +18,8 @@ import typing
 from pathlib import Path
 from typing import Any
 
-from forces.boat import model
-from forces.errors import UserError, read_user_text
+from yachtsim.forces.boat import model
+from yachtsim.forces.errors import UserError, read_user_text
 
 _HINTS: dict[type, dict[str, Any]] = {}
 
@@ -179,7 +179,7 @@ def boat_from_dict(data: dict[str, Any], source: str = "<boat>") -> model.Boat:
     ctx = _Ctx(source)
     boat = _build(ctx, "", model.Boat, data)
     if boat is not None and not ctx.problems:  # cross checks only on a well-formed file
-        from forces.boat.validate import cross_checks
+        from yachtsim.forces.boat.validate import cross_checks
 
         ctx.problems.extend(cross_checks(boat, source))
     if ctx.problems:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from forces.boat.spec import param
+from yachtsim.forces.boat.spec import param
 
 _POS = {"min": 0.0}
 

@@ -5,7 +5,7 @@ Each check returns one line per problem: file, field, value, what is allowed.
 
 from __future__ import annotations
 
-from forces.boat.model import Boat
+from yachtsim.forces.boat.model import Boat
 
 
 def cross_checks(boat: Boat, file: str) -> list[str]:

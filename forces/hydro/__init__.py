@@ -4,7 +4,7 @@ API (docs/hydro.md): :func:`build_hydro`, :func:`resistance_orc`, :func:`hydro_f
 and the righting moment of ORC 4.4 re-exported from :mod:`forces.stability`.
 """
 
-from forces.hydro.model import (
+from yachtsim.forces.hydro.model import (
     COMPONENTS,
     HydroModel,
     HydroResult,
@@ -14,7 +14,7 @@ from forces.hydro.model import (
     pitch_radius_of_gyration_m,
     resistance_orc,
 )
-from forces.stability import RMResult, righting_arm_m, righting_moment
+from yachtsim.forces.stability import RMResult, righting_arm_m, righting_moment
 
 __all__ = ["COMPONENTS", "HydroModel", "HydroResult", "RMResult", "build_hydro",
            "hull_keel_lift", "hydro_forces_body", "pitch_radius_of_gyration_m",

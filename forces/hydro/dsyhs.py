@@ -17,8 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-
-from forces.constants import NU_WATER, RHO_WATER, G
+from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "dsyhs"
 

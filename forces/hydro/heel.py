@@ -12,8 +12,7 @@ the DSYHS regressions (Keuning & Sonnenberg 1998, see :mod:`forces.hydro.dsyhs`)
 from __future__ import annotations
 
 import numpy as np
-
-from forces.hydro.dsyhs import heel_rr_scale
+from yachtsim.forces.hydro.dsyhs import heel_rr_scale
 
 
 def heeled_wetted_area(area0_m2: float, heel_nodes_rad: np.ndarray, factors: np.ndarray,

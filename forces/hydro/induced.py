@@ -28,8 +28,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from forces.constants import KNOT
+from yachtsim.forces.constants import KNOT
 
 ASYM_HEEL_MAX = math.radians(35.0)
 HEEL_MULT_DEG = np.array([0.0, 10.0, 20.0, 90.0])
@@ -109,7 +108,7 @@ def mhsd_reduced_draft(section_area_m2: float, depth_m: float, btr: float) -> fl
     """ORC eqs. 4.16-4.20 (and 4.21-4.26 for boards): ``0.92 xxy1`` of the "reduced draft"
     of a station with sectional area S and centreline immersed depth ``depth_m``, treating hull
     and keel as half a slender axisymmetric body (:func:`forces.lines.draft.reduced_draft`)."""
-    from forces.lines.draft import reduced_draft
+    from yachtsim.forces.lines.draft import reduced_draft
 
     xxy1 = reduced_draft(np.array(depth_m, dtype=float), np.array(section_area_m2, dtype=float),
                          btr)

@@ -10,15 +10,14 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
-from forces.boat.model import Boat, Foil
-from forces.constants import NU_WATER, RHO_WATER, G
-from forces.errors import UserError
-from forces.hydro import dsyhs, induced, propeller, residuary, transom, viscous, waves
-from forces.hydro import heel as heel_drag
-from forces.hydro.lift import foil_coefficients
-from forces.stability.righting import StabilityModel, build_stability
+from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
+from yachtsim.forces.boat.model import Boat, Foil
+from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.hydro import dsyhs, induced, propeller, residuary, transom, viscous, waves
+from yachtsim.forces.hydro import heel as heel_drag
+from yachtsim.forces.hydro.lift import foil_coefficients
+from yachtsim.forces.stability.righting import StabilityModel, build_stability
 
 FN_STEP = 0.0025
 FN_GRID = np.arange(0, 1001) * FN_STEP  # 0 .. 2.5, uniform (fast lookup)
@@ -544,7 +543,7 @@ def gyradius_adjustments(boat: Boat, hp: HullParameters, l_raw_m: float
     fwd = 0.004 if boat.hull.forward_accommodation else 0.0
     cr = 0.006 if boat.hull.cruiser_racer else 0.0
     if fwd + cr > 0 and rig is not None:
-        from forces.stability.righting import upwind_sail_area_and_arm
+        from yachtsim.forces.stability.righting import upwind_sail_area_and_arm
 
         sa, _ = upwind_sail_area_and_arm(boat, hp)
         sav = sa / (hp.displacement_kg / 1025.0) ** (2.0 / 3.0)
@@ -799,7 +798,7 @@ def resistance_orc(model: HydroModel, speed_ms, heel_rad, side_force_N, tws_ms,
         comp["transom"] = transom.transom_drag(q, imm, m.transom_beam_m, m.hp.ams1_m2, rv_canoe)
     else:
         comp["transom"] = 0.0 * v
-    from forces.hydro.rail_under import rail_under_drag
+    from yachtsim.forces.hydro.rail_under import rail_under_drag
 
     comp["rail_under"] = rail_under_drag(rr_dn, phi)
     comp["waves"] = waves.added_resistance_waves(v, tws, twa, m.raw_length_m, m.raw_shape,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from forces.boat.model import Propeller
+from yachtsim.forces.boat.model import Propeller
 
 
 def st4_limit_m(length_m: float) -> float:

@@ -9,8 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.constants import NU_WATER
+from yachtsim.forces.constants import NU_WATER
 
 N_STRIPS = 5
 

@@ -16,8 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from forces.constants import KNOT
+from yachtsim.forces.constants import KNOT
 
 FT = 0.3048
 LBF = 4.4482216

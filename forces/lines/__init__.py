@@ -14,9 +14,15 @@
 See ``docs/lines.md``.
 """
 
-from forces.lines.lpp import Flotation, LppResult, process
-from forces.lines.mesh import hull_mesh
-from forces.lines.offsets import OffsetsFile, Station, format_offsets, parse_offsets, read_offsets
+from yachtsim.forces.lines.lpp import Flotation, LppResult, process
+from yachtsim.forces.lines.mesh import hull_mesh
+from yachtsim.forces.lines.offsets import (
+           OffsetsFile,
+           Station,
+           format_offsets,
+           parse_offsets,
+           read_offsets,
+)
 
 __all__ = ["Flotation", "LppResult", "OffsetsFile", "Station", "format_offsets", "hull_mesh",
            "parse_offsets", "process", "read_offsets"]

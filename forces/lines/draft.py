@@ -40,10 +40,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.lines.hydrostatics import Plane
-from forces.lines.sections import Sections, breadth, clip_moments
-from forces.lines.stripping import StrippedHull
+from yachtsim.forces.lines.hydrostatics import Plane
+from yachtsim.forces.lines.sections import Sections, breadth, clip_moments
+from yachtsim.forces.lines.stripping import StrippedHull
 
 K1, K2_0, K2_1, K3_0, K3_1, WBU_T0, WWI_T0 = 0.6, -0.06, 0.19, 0.05, 0.02, 0.15, 0.5
 

@@ -19,9 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.lines.sections import Sections, breadth, clip_moments, smooth_integral, trapz
-from forces.lines.stripping import StrippedHull
+from yachtsim.forces.lines.sections import Sections, breadth, clip_moments, smooth_integral, trapz
+from yachtsim.forces.lines.stripping import StrippedHull
 
 
 @dataclass(frozen=True)
@@ -166,7 +165,7 @@ def wetted_area(sec: Sections, plane: Plane, ends: tuple[float, float] | None = 
 def appendage_wetted_area(sec: Sections, plane: Plane) -> float:
     """Wetted area of a thin appendage: immersed girth (both sides) integrated along x
     (trapezoidal rule over its stations; the longitudinal slope of a foil surface is small)."""
-    from forces.lines.sections import girth
+    from yachtsim.forces.lines.sections import girth
 
     return float(trapz(girth(sec, plane.c(sec.x)), sec.x))
 
@@ -270,7 +269,7 @@ def plane_at_volume(sh: StrippedHull, volume_m3: float, x_g: float | None = None
     end-corrected one by a few parts in 10^4), then the level is corrected once with the
     waterplane area so that ``upright(...).volume_total_m3`` matches.
     """
-    from forces.lines.stability import float_free
+    from yachtsim.forces.lines.stability import float_free
 
     x_ref = x_g if x_g is not None else 0.5 * float(sh.x.min() + sh.x.max())
     fl = float_free(sh.full, volume_m3, x_ref, z_g, np.array([0.0]), free_trim=x_g is not None)

@@ -32,10 +32,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.lines.hydrostatics import Plane, waterline_ends, with_ends
-from forces.lines.sections import attenuated, clip_moments, dense
-from forces.lines.stripping import StrippedHull
+from yachtsim.forces.lines.hydrostatics import Plane, waterline_ends, with_ends
+from yachtsim.forces.lines.sections import attenuated, clip_moments, dense
+from yachtsim.forces.lines.stripping import StrippedHull
 
 LSM_K = 3.9232
 
@@ -136,7 +135,7 @@ def transom(sh: StrippedHull, plane: Plane, lsm0: float, lsm1: float, x_ap: floa
     z_low = float(canoe.zmin[i_t]) - c_t
     one = canoe.subset(np.arange(canoe.n) == i_t)
     area = float(clip_moments(one, 1.0, 0.0, np.array([c_t]))[0][0])
-    from forces.lines.sections import breadth
+    from yachtsim.forces.lines.sections import breadth
 
     beam = float(breadth(one, 1.0, 0.0, np.array([c_t]))[0]) if z_low < 0 else 0.0
     heights = np.linspace(-0.1, 0.4, 11)

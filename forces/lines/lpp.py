@@ -22,21 +22,20 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-
-from forces.constants import RHO_WATER
-from forces.lines.draft import Mhsd, mhsd
-from forces.lines.hydrostatics import (
+from yachtsim.forces.constants import RHO_WATER
+from yachtsim.forces.lines.draft import Mhsd, mhsd
+from yachtsim.forces.lines.hydrostatics import (
     Plane,
     Upright,
     plane_at_volume,
     plane_from_freeboards,
     upright,
 )
-from forces.lines.lengths import BeamDepth, Transom, beam_depth, lsm, sunk_plane, transom
-from forces.lines.offsets import OffsetsFile
-from forces.lines.stability import GZCurve, gz_curve
-from forces.lines.stripping import StrippedHull, strip
-from forces.lines.strips import Strip, appendage_strips
+from yachtsim.forces.lines.lengths import BeamDepth, Transom, beam_depth, lsm, sunk_plane, transom
+from yachtsim.forces.lines.offsets import OffsetsFile
+from yachtsim.forces.lines.stability import GZCurve, gz_curve
+from yachtsim.forces.lines.stripping import StrippedHull, strip
+from yachtsim.forces.lines.strips import Strip, appendage_strips
 
 
 @dataclass(frozen=True)
@@ -202,7 +201,7 @@ def _trim(sh: StrippedHull, plane: Plane, vcg: float | None, wetted: bool = True
 def _check_flotation(off: OffsetsFile, sh: StrippedHull, fl: Flotation,
                      vcg_m: float | None) -> None:
     """User mistakes in the flotation inputs: one line each (file, field, value, allowed)."""
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     src = off.source
     probs: list[str] = []
@@ -233,7 +232,7 @@ def _check_flotation(off: OffsetsFile, sh: StrippedHull, fl: Flotation,
 def _check_plane(off: OffsetsFile, sh: StrippedHull, plane: Plane, what: str,
                  value: float, unit: str) -> None:
     """The solved waterline must float the hull below its sheer."""
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     ok = np.isfinite([plane.c0, plane.tau]).all()
     zmin = np.where(np.isfinite(sh.full.zmin), sh.full.zmin, np.inf)
@@ -274,7 +273,7 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
     weights: list[Weight] = []
     if fl.freeboard_fwd_m is not None or fl.freeboard_aft_m is not None:
         if fl.freeboard_fwd_m is None or fl.freeboard_aft_m is None:
-            from forces.errors import UserError
+            from yachtsim.forces.errors import UserError
 
             raise UserError("flotation: give both the forward and the aft freeboard")
         xf, xa, cf, ca = off.freeboard_stations()
@@ -343,7 +342,7 @@ def process(off: OffsetsFile, flotation: Flotation | None = None, *,
                 weights += sail_weights(sails, lsm0, lcb, None, sail0.hydro.tmax_m)
             dmeas = dsail - sum(w.kg for w in weights)
             if not dmeas > 0.05 * dsail:
-                from forces.errors import UserError
+                from yachtsim.forces.errors import UserError
 
                 raise UserError(f"{off.source}: displacement_kg = {dsail:g}: less than the ORC "
                                 "measurement-trim weights it must carry ("
@@ -407,8 +406,8 @@ def heeled_freeboard(res: LppResult, heel_deg: float) -> dict[str, np.ndarray | 
     (sailing displacement, free to trim and sink; G as in sailing trim, or on the LCB):
     ``x_m`` (file x), ``lee_m``, ``windward_m`` and the projected lateral area of the hull
     above the water ``profile_area_m2`` (for windage)."""
-    from forces.lines.stability import float_free
-    from forces.lines.stability import heeled_freeboard as _hf
+    from yachtsim.forces.lines.stability import float_free
+    from yachtsim.forces.lines.stability import heeled_freeboard as _hf
 
     sh = res.stripped
     fl = float_free(sh.full, res.sailing.displacement_kg / RHO_WATER, res.sailing.lcg_m,
@@ -419,7 +418,7 @@ def heeled_freeboard(res: LppResult, heel_deg: float) -> dict[str, np.ndarray | 
 def _rotated(sec, phi: float):
     """Sections with the heel taken out: z' = cos(phi) z - sin(phi) y is the height above
     the heeled water plane's parallel, y' = cos(phi) y + sin(phi) z."""
-    from forces.lines.sections import Sections
+    from yachtsim.forces.lines.sections import Sections
 
     c, s = math.cos(phi), math.sin(phi)
     e = sec.edges
@@ -444,10 +443,16 @@ def heeled_parameters(res: LppResult, heel_deg) -> dict[str, np.ndarray]:
     """
     from dataclasses import replace
 
-    from forces.lines.hydrostatics import waterline_ends, with_ends
-    from forces.lines.lengths import _simpson
-    from forces.lines.sections import attenuated, breadth, clip_moments, dense, smooth_integral
-    from forces.lines.stability import float_free
+    from yachtsim.forces.lines.hydrostatics import waterline_ends, with_ends
+    from yachtsim.forces.lines.lengths import _simpson
+    from yachtsim.forces.lines.sections import (
+        attenuated,
+        breadth,
+        clip_moments,
+        dense,
+        smooth_integral,
+    )
+    from yachtsim.forces.lines.stability import float_free
 
     sh = res.stripped
     heels = np.atleast_1d(np.asarray(heel_deg, float))
@@ -493,8 +498,8 @@ def heeled_parameters(res: LppResult, heel_deg) -> dict[str, np.ndarray]:
 
 def trapz_girth(sh: StrippedHull, plane: Plane) -> float:
     """Immersed girth of the canoe body integrated along x (no longitudinal slope)."""
-    from forces.lines.hydrostatics import waterline_ends, with_ends
-    from forces.lines.sections import girth, smooth_integral
+    from yachtsim.forces.lines.hydrostatics import waterline_ends, with_ends
+    from yachtsim.forces.lines.sections import girth, smooth_integral
 
     c = plane.c(sh.x)
     g = girth(sh.canoe, c)

@@ -13,9 +13,8 @@ counter-clockwise seen from outside on the starboard side (the port side is mirr
 from __future__ import annotations
 
 import numpy as np
-
-from forces.boat.model import Boat
-from forces.lines.stripping import StrippedHull, strip
+from yachtsim.forces.boat.model import Boat
+from yachtsim.forces.lines.stripping import StrippedHull, strip
 
 Mesh = tuple[str, np.ndarray, np.ndarray]
 
@@ -145,14 +144,14 @@ def mesh_from_stripped(sh: StrippedHull, x_fp: float, z_wl: float, k: int = 32,
 def hull_mesh(boat: Boat, k: int = 32) -> list[Mesh]:
     """Hull, keel, bulb and rudder meshes of ``boat`` (see the module docstring)."""
     if boat.hull.offsets_file is not None:
-        from forces.lines.to_boat import lpp_for_boat
+        from yachtsim.forces.lines.to_boat import lpp_for_boat
 
         r = lpp_for_boat(boat)
         pl = r.sailing.plane
         x_fp = r.sailing.hydro.x_fwd_m
         zt = r.mhsd.bulb.z_top_bulb_m if (r.mhsd.bulb and r.mhsd.bulb.flag_bulb) else None
         return mesh_from_stripped(r.stripped, x_fp, float(pl.c(x_fp)), k, zt)
-    from forces.lines.parametric import parametric_offsets
+    from yachtsim.forces.lines.parametric import parametric_offsets
 
     off, hull, _ = parametric_offsets(boat, 1, points=24)
     sh = strip(off)

@@ -24,9 +24,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.boat.model import Boat, Foil, Keel
-from forces.lines.offsets import OffsetsFile, Station
+from yachtsim.forces.boat.model import Boat, Foil, Keel
+from yachtsim.forces.lines.offsets import OffsetsFile, Station
 
 _GZ, _GWZ = np.polynomial.legendre.leggauss(24)
 
@@ -240,7 +239,7 @@ def _fit(h0: ParametricHull, bwl: float, amax: float, vol: float, lcb_file: floa
 
 def hull_from_boat(boat: Boat) -> tuple[ParametricHull, list[str]]:
     """The parametric hull fitted to a boat's main dimensions (see the module docstring)."""
-    from forces.boat.derive import main_dimension_parameters
+    from yachtsim.forces.boat.derive import main_dimension_parameters
 
     h = boat.hull
     dims = main_dimension_parameters(boat)  # the same completed dimensions the models use

@@ -19,8 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.lines.sections import Sections, clip_moments, trapz
+from yachtsim.forces.lines.sections import Sections, clip_moments, trapz
 
 
 @dataclass(frozen=True)

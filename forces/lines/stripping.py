@@ -24,9 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from forces.lines.offsets import POKE_CODES, POKE_Y_M, OffsetsFile
-from forces.lines.sections import Sections, build_sections, clip_moments
+from yachtsim.forces.lines.offsets import POKE_CODES, POKE_Y_M, OffsetsFile
+from yachtsim.forces.lines.sections import Sections, build_sections, clip_moments
 
 LEFT_TURN_DEG = 30.0
 NARROW_FRACTION = 0.4

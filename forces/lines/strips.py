@@ -17,10 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.lines.hydrostatics import Plane
-from forces.lines.sections import breadth, clip_moments, girth, trapz
-from forces.lines.stripping import StrippedHull
+from yachtsim.forces.lines.hydrostatics import Plane
+from yachtsim.forces.lines.sections import breadth, clip_moments, girth, trapz
+from yachtsim.forces.lines.stripping import StrippedHull
 
 
 @dataclass(frozen=True)

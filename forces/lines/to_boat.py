@@ -24,13 +24,12 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-
-from forces.boat.derive import HullParameters
-from forces.boat.model import Boat
-from forces.errors import UserError
-from forces.lines.draft import mhsd as mhsd_fn
-from forces.lines.lpp import Flotation, LppResult, SailsInput, process
-from forces.lines.offsets import read_offsets
+from yachtsim.forces.boat.derive import HullParameters
+from yachtsim.forces.boat.model import Boat
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.lines.draft import mhsd as mhsd_fn
+from yachtsim.forces.lines.lpp import Flotation, LppResult, SailsInput, process
+from yachtsim.forces.lines.offsets import read_offsets
 
 
 def offsets_path(boat: Boat) -> Path:
@@ -182,6 +181,6 @@ def righting_arm_curve(boat: Boat) -> tuple[tuple[float, float], ...] | None:
 def heeled_hull_parameters(boat: Boat, heel_deg) -> dict[str, np.ndarray]:
     """ORC 6.4 heeled hull parameters of a boat with an offsets file (see
     :func:`forces.lines.lpp.heeled_parameters`): arrays over ``heel_deg``."""
-    from forces.lines.lpp import heeled_parameters
+    from yachtsim.forces.lines.lpp import heeled_parameters
 
     return heeled_parameters(lpp_for_boat(boat), heel_deg)

@@ -1,7 +1,7 @@
 """Righting moment, ORC VPP section 4.4 (hull GZ, crew, RMV, RM4, movable ballast, DSS,
 default RM)."""
 
-from forces.stability.righting import (
+from yachtsim.forces.stability.righting import (
     RMResult,
     StabilityModel,
     build_stability,

@@ -30,11 +30,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.boat.derive import HullParameters, crew_weight_kg
-from forces.boat.model import Boat
-from forces.constants import DEG, KNOT, RHO_WATER, G
-from forces.errors import UserError
+from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg
+from yachtsim.forces.boat.model import Boat
+from yachtsim.forces.constants import DEG, KNOT, RHO_WATER, G
+from yachtsim.forces.errors import UserError
 
 FT = 0.3048
 

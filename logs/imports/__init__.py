@@ -1,6 +1,6 @@
 """Import recorded logs into plain arrays: NMEA 0183, CSV with a column mapping, GPX, MCAP.
 
-    from logs.imports import import_log
+    from yachtsim.logs.imports import import_log
     track, report = import_log("race.csv")            # format from the extension / content
     track, report = import_log("x.csv", mapping="my_mapping.toml")
 
@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from logs.imports.errors import ImportSetupError
-from logs.imports.track import CHANNELS, KN, ImportReport, Track, build_track, empty_track
+from yachtsim.logs.imports.errors import ImportSetupError
+from yachtsim.logs.imports.track import CHANNELS, KN, ImportReport, Track, build_track, empty_track
 
 __all__ = [
     "CHANNELS",
@@ -74,19 +74,19 @@ def import_log(
         raise ImportSetupError(f"{p}: no such file")
     fmt = fmt or detect_format(p)
     if fmt == "nmea":
-        from logs.imports.nmea import read_nmea
+        from yachtsim.logs.imports.nmea import read_nmea
 
         return read_nmea(p)
     if fmt == "csv":
-        from logs.imports.csvlog import load_mapping, read_csv
+        from yachtsim.logs.imports.csvlog import load_mapping, read_csv
 
         return read_csv(p, load_mapping(mapping) if mapping else None)
     if fmt == "gpx":
-        from logs.imports.gpx import read_gpx
+        from yachtsim.logs.imports.gpx import read_gpx
 
         return read_gpx(p)
     if fmt == "mcap":
-        from logs.imports.mcap_import import read_mcap
+        from yachtsim.logs.imports.mcap_import import read_mcap
 
         return read_mcap(p, boat)
     raise ImportSetupError(f"--format = {fmt}: allowed {', '.join(FORMATS)}")

@@ -18,9 +18,8 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-
-from logs.imports.errors import ImportSetupError
-from logs.imports.track import KN, ImportReport, Track, build_track
+from yachtsim.logs.imports.errors import ImportSetupError
+from yachtsim.logs.imports.track import KN, ImportReport, Track, build_track
 
 _CHANNEL_KEYS = {
     "lat": ("lat_deg", "latlon"),
@@ -160,7 +159,7 @@ def load_mapping(path: str | Path) -> CsvMapping:
 def builtin_mappings() -> dict[str, CsvMapping]:
     """The mappings shipped in ``logs/imports/formats/`` by name."""
     out: dict[str, CsvMapping] = {}
-    for res in resources.files("logs.imports.formats").iterdir():
+    for res in resources.files("yachtsim.logs.imports.formats").iterdir():
         if res.name.endswith(".toml"):
             m = parse_mapping(res.read_text(), f"logs/imports/formats/{res.name}")
             out[m.name] = m

@@ -14,8 +14,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-
-from logs.imports.track import ImportReport, Track, build_track
+from yachtsim.logs.imports.track import ImportReport, Track, build_track
 
 
 def _local(tag: str) -> str:

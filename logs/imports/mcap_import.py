@@ -16,9 +16,8 @@ import math
 from pathlib import Path
 
 import numpy as np
-
-from logs.imports.errors import ImportSetupError
-from logs.imports.track import KN, ImportReport, Track, build_track
+from yachtsim.logs.imports.errors import ImportSetupError
+from yachtsim.logs.imports.track import KN, ImportReport, Track, build_track
 
 _D2R = math.pi / 180.0
 
@@ -101,7 +100,7 @@ def read_mcap_all(path: str | Path) -> tuple[dict[str, Track], ImportReport]:
     path = Path(path)
     rep = ImportReport(source=str(path), format="mcap")
     try:
-        from logs.mcap_reader import read_run
+        from yachtsim.logs.mcap_reader import read_run
     except ImportError:
         raise ImportSetupError(
             f"{path}: MCAP import needs logs.mcap_reader, not installed") from None

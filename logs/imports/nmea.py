@@ -26,8 +26,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-
-from logs.imports.track import KN, ImportReport, Track, build_track
+from yachtsim.logs.imports.track import KN, ImportReport, Track, build_track
 
 _D2R = math.pi / 180.0
 _SPEED_UNIT = {"N": KN, "M": 1.0, "K": 1000.0 / 3600.0, "S": 1609.344 / 3600.0}

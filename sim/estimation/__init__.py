@@ -1,14 +1,14 @@
 """State estimation of recorded logs (see docs/replay.md for why it lives in `sim`).
 
-    from logs.imports import import_log
-    from sim.estimation import estimate_state, detect_manoeuvres, detect_legs
+    from yachtsim.logs.imports import import_log
+    from yachtsim.sim.estimation import estimate_state, detect_manoeuvres, detect_legs
     track, report = import_log("race.nmea")
     est = estimate_state(track)               # smoothed position, velocity, heading, yaw rate,
                                               # heel, leeway (drift angle), current, true wind
     tacks = detect_manoeuvres(est)
 """
 
-from sim.estimation.kalman import (
+from yachtsim.sim.estimation.kalman import (
     EstimatedState,
     EstimatorConfig,
     estimate_state,
@@ -16,8 +16,14 @@ from sim.estimation.kalman import (
     to_local_ned,
     with_constant_wind,
 )
-from sim.estimation.manoeuvres import Leg, Manoeuvre, detect_legs, detect_manoeuvres, smoothed_twd
-from sim.estimation.true_wind import (
+from yachtsim.sim.estimation.manoeuvres import (
+    Leg,
+    Manoeuvre,
+    detect_legs,
+    detect_manoeuvres,
+    smoothed_twd,
+)
+from yachtsim.sim.estimation.true_wind import (
     SensorErrors,
     apparent_from_true,
     true_from_apparent,

@@ -35,9 +35,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from logs.imports.track import KN, Track
-from sim.estimation.true_wind import SensorErrors, true_from_apparent, true_wind_errors, wrap_pi
+from yachtsim.logs.imports.track import KN, Track
+from yachtsim.sim.estimation.true_wind import (
+    SensorErrors,
+    true_from_apparent,
+    true_wind_errors,
+    wrap_pi,
+)
 
 _D2R = math.pi / 180.0
 

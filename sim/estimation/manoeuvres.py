@@ -19,9 +19,8 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
-
-from sim.estimation.kalman import EstimatedState
-from sim.estimation.true_wind import wrap_pi
+from yachtsim.sim.estimation.kalman import EstimatedState
+from yachtsim.sim.estimation.true_wind import wrap_pi
 
 _D2R = math.pi / 180.0
 

@@ -19,9 +19,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from logs.imports.track import KN, Track
-from sim.estimation.true_wind import wrap_pi
+from yachtsim.logs.imports.track import KN, Track
+from yachtsim.sim.estimation.true_wind import wrap_pi
 
 _D2R = math.pi / 180.0
 
@@ -155,15 +154,13 @@ def simulated_track(
     truth arrays from ``Simulation.observe()`` in SI/radians: t_s, north_m, east_m, hdg_rad,
     yaw_rate_rps, stw_mps, beta_rad, heel_rad, twa_rad, tws_mps, twd_rad)."""
     import pymap3d
-
-    from forces.boat import load_boat
-    from forces.wind import WindField
-    from sim.api import BoatState, Simulation, steady_state
-    from sim.manoeuvres import Event
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import BoatState, Simulation, steady_state
+    from yachtsim.sim.manoeuvres import Event
 
     if boat is None:
-        import scenarios
-
+        from yachtsim import scenarios
         boat = load_boat(Path(scenarios.__file__).parent / "boats" / "yd41.toml")
     wind = WindField(tws_ms=tws_kn * KN, twd_rad=0.0)
     init = BoatState.from_nav(speed_ms=3.0, heading_rad=-twa_deg * _D2R, heel_rad=-0.3,

@@ -28,8 +28,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from forces.wind import apparent_wind_orc, wrap_angle
+from yachtsim.forces.wind import apparent_wind_orc, wrap_angle
 
 KN = 1852.0 / 3600.0
 _D2R = math.pi / 180.0

@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def summary(path: str) -> dict[str, Any]:
     """The derived summary of a boat file (plain data, SI units with unit suffixes)."""
-    from forces.boat import crew_weight_kg, hull_parameters, load_boat
+    from yachtsim.forces.boat import crew_weight_kg, hull_parameters, load_boat
 
     boat = load_boat(path)
     hp = hull_parameters(boat)
@@ -53,7 +53,7 @@ def summary(path: str) -> dict[str, Any]:
 
 
 def _sail_areas(boat: Any) -> tuple[dict[str, float], list[str]]:
-    from forces.aero import build_aero
+    from yachtsim.forces.aero import build_aero
 
     model = build_aero(boat)
     inv = model.inventory()

@@ -22,16 +22,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from forces.boat import load_boat
-    from vpp.exports import certificate_text
-    from vpp.grids import solve_polar
-    from vpp.handicap import compute_handicaps
     from yachtsim.cli.common import (
         check_distinct_outputs,
         check_output_path,
         print_json,
         write_text_atomic,
     )
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.vpp.exports import certificate_text
+    from yachtsim.vpp.grids import solve_polar
+    from yachtsim.vpp.handicap import compute_handicaps
 
     check_distinct_outputs({"-o": args.output}, [args.boat])
     if args.output:

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from forces.errors import UserError
+from yachtsim.forces.errors import UserError
 
 
 def float_list(text: str) -> list[float]:

@@ -41,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _pick_sail(names: tuple[str, ...], kinds: tuple[str, ...], want: str | None,
                twa_deg: float, boat_file: str) -> int:
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     if want is not None:
         for i, n in enumerate(names):
@@ -65,10 +65,15 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
 
     import numpy as np
 
-    from forces.boat import load_boat
-    from forces.constants import DEG, KNOT
-    from forces.errors import UserError
-    from forces.hydro import build_hydro, hydro_forces_body, resistance_orc, righting_moment
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.forces.constants import DEG, KNOT
+    from yachtsim.forces.errors import UserError
+    from yachtsim.forces.hydro import (
+        build_hydro,
+        hydro_forces_body,
+        resistance_orc,
+        righting_moment,
+    )
 
     for name, val, lo, hi in (("--speed-kn", args.speed_kn, 0.0, 60.0),
                               ("--heel-deg", args.heel_deg, 0.0, 90.0),
@@ -93,7 +98,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
                                      "flat": args.flat, "reef": args.reef, "crew": args.crew}}
     aero_note = None
     try:
-        from forces.aero import aero_orc, build_aero
+        from yachtsim.forces.aero import aero_orc, build_aero
 
         aero = build_aero(boat)
         k = _pick_sail(aero.sail_sets, aero.set_kind, args.sail, args.twa_deg, args.boat)

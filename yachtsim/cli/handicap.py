@@ -27,9 +27,9 @@ def _n(v: Any, nd: int) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from vpp.handicap import compute_handicaps
-    from vpp.polar import Polar
     from yachtsim.cli.common import print_json
+    from yachtsim.vpp.handicap import compute_handicaps
+    from yachtsim.vpp.polar import Polar
 
     p = Polar.load(args.polar)
     h = compute_handicaps(p, apply_corrections=not args.no_corrections)

@@ -48,16 +48,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from forces.boat import load_boat
-    from forces.errors import UserError
-    from forces.lines.offsets import format_offsets
     from yachtsim.cli.common import check_output_path, write_text_atomic
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.forces.errors import UserError
+    from yachtsim.forces.lines.offsets import format_offsets
 
     if not args.output:
         raise UserError("--generate: --output OUT.off is required")
     if args.density < 1 or args.density > 8:
         raise UserError(f"--density = {args.density}: must be 1..8")
-    from forces.lines.parametric import parametric_offsets
+    from yachtsim.forces.lines.parametric import parametric_offsets
 
     boat = load_boat(args.generate)
     if not str(args.output).lower().endswith(".off"):
@@ -72,7 +72,7 @@ def _generate(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     if args.generate:
         if args.file:
@@ -91,16 +91,16 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"--{name.replace('_', '-')} = {v:g}: must be greater than 0")
     import numpy as np
 
-    from forces.lines.lpp import Flotation, process
-    from forces.lines.offsets import read_offsets
-    from forces.lines.to_boat import sails_input
+    from yachtsim.forces.lines.lpp import Flotation, process
+    from yachtsim.forces.lines.offsets import read_offsets
+    from yachtsim.forces.lines.to_boat import sails_input
 
     off = read_offsets(args.file)
     boat = None
     sails = None
     vcg, vcg_in = args.vcg_m, "sailing"
     if args.boat:
-        from forces.boat import load_boat
+        from yachtsim.forces.boat import load_boat
 
         boat = load_boat(args.boat)
         sails = sails_input(boat)

@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     parser = build_parser()
     args = parser.parse_args(argv)

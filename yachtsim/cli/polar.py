@@ -50,8 +50,8 @@ def _progress(done: int, total: int) -> None:
 
 
 def table_text(p: Any) -> str:
-    from vpp.exports import certificate_text
-    from vpp.handicap import compute_handicaps
+    from yachtsim.vpp.exports import certificate_text
+    from yachtsim.vpp.handicap import compute_handicaps
 
     text = certificate_text(p, compute_handicaps(p))
     return text.split("Time Allowances")[0].rstrip() + "\n" + \
@@ -59,9 +59,6 @@ def table_text(p: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from forces.boat import load_boat
-    from forces.errors import UserError
-    from vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN, solve_polar
     from yachtsim.cli.common import (
         check_distinct_outputs,
         check_output_path,
@@ -69,6 +66,9 @@ def run(args: argparse.Namespace) -> int:
         write_atomic,
         write_text_atomic,
     )
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.forces.errors import UserError
+    from yachtsim.vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN, solve_polar
 
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"{args.plot}: --plot writes a PNG file (name it .png)")
@@ -89,28 +89,28 @@ def run(args: argparse.Namespace) -> int:
     p = solve_polar(boat, tws, twa, mode=args.mode, check_optimality=args.check_optimality,
                     progress=progress, chunk_points=200 if progress else 400)
     if args.vmc:
-        from vpp.vmc import vmc
+        from yachtsim.vpp.vmc import vmc
 
         p.meta["vmc"] = {f"{t:g}": vmc(p, float(t), args.vmc) for t in p.tws_kn}
     if args.output:
-        from vpp.exports import write_polar_file
+        from yachtsim.vpp.exports import write_polar_file
 
         write_polar_file(p, args.output, force=args.force)
     if args.orc_data:
-        from vpp.exports import orc_data_vpp
         from yachtsim.cli.common import to_json_text
+        from yachtsim.vpp.exports import orc_data_vpp
 
         write_text_atomic(args.orc_data, to_json_text({"name": p.boat, "vpp": orc_data_vpp(p)}))
     if args.plot:
-        from vpp.plots import polar_png
+        from yachtsim.vpp.plots import polar_png
 
         polar_png(p, args.plot)
     if args.crossover:
-        from vpp.plots import crossover_png
+        from yachtsim.vpp.plots import crossover_png
 
         crossover_png(p, args.crossover)
     if args.rerun:
-        from logs.rerun_view import save_polar_rrd
+        from yachtsim.logs.rerun_view import save_polar_rrd
 
         d = p.to_json_dict()
         rows = {"tws_kn": d["tws_kn"], "twa_deg": d["twa_deg"], "speed_kn": d["speed_kn"],

@@ -59,14 +59,13 @@ def register(subparsers: Any) -> None:
 
 
 def _default_boat() -> Path:
-    import scenarios
-
+    from yachtsim import scenarios
     return Path(scenarios.__file__).parent / "boats" / "yd41.toml"
 
 
 def _import(path: str, fmt: str | None, mapping: str | None):
-    from forces.errors import UserError
-    from logs.imports import ImportSetupError, import_log
+    from yachtsim.forces.errors import UserError
+    from yachtsim.logs.imports import ImportSetupError, import_log
 
     try:
         return import_log(path, fmt=fmt, mapping=mapping)
@@ -75,7 +74,7 @@ def _import(path: str, fmt: str | None, mapping: str | None):
 
 
 def _floats(text: str, n: int, opt: str) -> list[float]:
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     try:
         v = [float(x) for x in text.replace(" ", "").split(",")]
@@ -109,8 +108,9 @@ def _summary(est, report, manoeuvres, legs) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from forces.errors import UserError
-    from sim.estimation import (
+    from yachtsim.cli.common import check_output_path, print_json, write_atomic
+    from yachtsim.forces.errors import UserError
+    from yachtsim.sim.estimation import (
         EstimatorConfig,
         SensorErrors,
         detect_legs,
@@ -118,8 +118,7 @@ def run(args: argparse.Namespace) -> int:
         estimate_state,
         with_constant_wind,
     )
-    from sim.replay import ReplayError, branch, parse_time, recorded_run_track
-    from yachtsim.cli.common import check_output_path, print_json, write_atomic
+    from yachtsim.sim.replay import ReplayError, branch, parse_time, recorded_run_track
 
     outs = [o for o in (args.output, args.rerun) if o]
     logs_in = [p for p in (args.log, getattr(args, "opponent", None)) if p]
@@ -206,7 +205,7 @@ def run(args: argparse.Namespace) -> int:
 
     boat_path = Path(args.boat) if args.boat else _default_boat()
     if args.branch_at is not None:
-        from forces.boat import load_boat
+        from yachtsim.forces.boat import load_boat
 
         if boat_path.is_dir():
             raise UserError(f"--boat {boat_path}: is a folder; give a boat file (.toml)")
@@ -267,7 +266,7 @@ def run(args: argparse.Namespace) -> int:
     origin = (est.origin_lat_deg, est.origin_lon_deg)
     meshes = _meshes(boat_path, list(tracks))
     if args.output:
-        from logs.mcap_writer import write_run
+        from yachtsim.logs.mcap_writer import write_run
 
         meta = {"replay": {"log": str(args.log), "boat_file": str(boat_path),
                            "whatif": str(args.whatif if args.branch_at else "")}}
@@ -280,7 +279,7 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(args.output, _w)
         result["output"] = args.output
     if args.rerun:
-        from logs.rerun_view import save_run_rrd
+        from yachtsim.logs.rerun_view import save_run_rrd
 
         def _r(tmp: Path) -> None:
             save_run_rrd(tmp, tracks, meshes=meshes, origin_lat_deg=origin[0],
@@ -314,8 +313,8 @@ def _edge_units(nav: dict[str, float]) -> dict[str, float]:
 def _meshes(boat_path: Path, names: list[str]) -> dict[str, Any] | None:
     """Simple parametric meshes sized from the boat file (best effort: None on failure)."""
     try:
-        from forces.boat import load_boat
-        from logs.meshes import demo_boat_meshes
+        from yachtsim.forces.boat import load_boat
+        from yachtsim.logs.meshes import demo_boat_meshes
 
         hull = load_boat(boat_path).hull
         lwl = float(hull.lwl_m or 10.0)

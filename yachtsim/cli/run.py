@@ -80,11 +80,11 @@ def _progress_printer(enabled: bool):
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from forces.errors import UserError
-    from sim.api import setup_scenario
-    from sim.logging import RunLog
-    from sim.scenario import load_scenario
     from yachtsim.cli.common import check_distinct_outputs, check_output_path, print_json
+    from yachtsim.forces.errors import UserError
+    from yachtsim.sim.api import setup_scenario
+    from yachtsim.sim.logging import RunLog
+    from yachtsim.sim.scenario import load_scenario
 
     if args.dt is not None and not (0.0 < args.dt <= 0.2):
         # the YD-41 tack diverges at 0.3 s (RK4 on the roll / sway modes), works at 0.25 s
@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     log = RunLog(setup, out_path, rrd_path, spawn=args.spawn) \
         if (out_path or rrd_path or args.spawn) else None
     try:
-        from sim.api import execute
+        from yachtsim.sim.api import execute
 
         result = execute(setup, realtime=args.realtime, progress=progress,
                          on_sample=log.sample if log else None)

@@ -23,8 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def inventory(path: str) -> dict[str, Any]:
-    from forces.aero import build_aero
-    from forces.boat import load_boat
+    from yachtsim.forces.aero import build_aero
+    from yachtsim.forces.boat import load_boat
 
     model = build_aero(load_boat(path))
     return {"file": str(path), **model.inventory()}

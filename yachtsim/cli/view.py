@@ -30,7 +30,7 @@ def register(subparsers: Any) -> None:
 def _load_polar(path: Path) -> dict[str, Any] | None:
     import json
 
-    from forces.errors import UserError
+    from yachtsim.forces.errors import UserError
 
     try:
         data = json.loads(path.read_text())
@@ -44,15 +44,15 @@ def _load_polar(path: Path) -> dict[str, Any] | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from forces.errors import UserError
     from yachtsim.cli.common import check_output_path, print_json, write_atomic
+    from yachtsim.forces.errors import UserError
 
     src = Path(args.file)
     if src.is_dir():
         raise UserError(f"{src}: is a folder; give a run log (.mcap) or a polar (.json)")
     if not src.is_file():
         raise UserError(f"{src}: no such file")
-    from logs import rerun_view as rv
+    from yachtsim.logs import rerun_view as rv
 
     is_polar = src.suffix.lower() == ".json"
     out: Path | None = None
@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
 
         blueprint = rv.polar_blueprint()
     else:
-        from logs.mcap_reader import LogFormatError, read_run
+        from yachtsim.logs.mcap_reader import LogFormatError, read_run
 
         try:
             data = read_run(src)
