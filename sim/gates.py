@@ -22,6 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.sim import losses
+from yachtsim.sim.losses import REACH_LIMIT_RAD, reference_direction
 
 
 def _unwrap_deg(a: NDArray) -> NDArray:
@@ -29,33 +31,27 @@ def _unwrap_deg(a: NDArray) -> NDArray:
 
 
 def distance_lost(setup, rec: dict[str, NDArray]) -> dict[str, NDArray]:
+    """The run's loss (:func:`yachtsim.sim.losses.distance_lost`) from the first manoeuvre
+    event (or t = 0) to the end of the run. ``V_polar`` is the steady speed of the initial
+    state; with a steady start the entry rate is the steady velocity over ground (leeway
+    included) along the reference direction."""
     t = rec["t_s"][:, 0]
-    n_m = rec["north_m"]
-    e_m = rec["east_m"]
     tm = np.nan_to_num(setup.manoeuvre_t_s, nan=0.0)
     i0 = np.clip(np.searchsorted(t, tm - 1e-9), 0, t.size - 1)
-    idx = np.arange(n_m.shape[1])
+    idx = np.arange(rec["north_m"].shape[1])
     twa0 = setup.twa0_rad
     twd = rec["twd_deg"][i0, idx] * DEG
-    psi0 = rec["heading_deg"][0] * DEG
-    upwind = np.abs(twa0) < np.pi / 2
-    near_axis = (np.abs(twa0) < 80 * DEG) | (np.abs(twa0) > 100 * DEG)
-    d_wind = np.where(upwind, twd, twd + np.pi)
-    d = np.where(near_axis, d_wind, psi0)
-    rate = setup.polar_speed_ms * np.where(near_axis, np.abs(np.cos(twa0)), 1.0)
+    d = reference_direction(twd, twa0, rec["heading_deg"][0] * DEG)
+    along_axis = np.abs(np.abs(twa0) - np.pi / 2) > np.pi / 2 - REACH_LIMIT_RAD
+    rate = setup.polar_speed_ms * np.where(along_axis, np.abs(np.cos(twa0)), 1.0)
     if setup.info is not None:  # steady start: the steady track over ground (leeway included)
         v0 = rec["vn_ms"][0] * np.cos(d) + rec["ve_ms"][0] * np.sin(d)
         rate = np.where(np.isfinite(v0), v0, rate)
-    dur = t[-1] - t[i0]
-    dn = n_m[-1] - n_m[i0, idx]
-    de = e_m[-1] - e_m[i0, idx]
-    progress = dn * np.cos(d) + de * np.sin(d)
-    ideal = rate * dur
-    lost = ideal - progress
-    loa = setup.dyn.hp.loa_m
-    return {"distance_lost_m": lost, "distance_lost_boat_lengths": lost / loa,
-            "time_lost_s": np.where(rate > 0, lost / np.maximum(rate, 1e-9), np.nan),
-            "reference_rate_ms": rate}
+    out = losses.distance_lost(rec["north_m"], rec["east_m"], t, i0, t.size - 1, d, rate,
+                               setup.dyn.hp.loa_m)
+    out.pop("progress_m")
+    out["reference_rate_ms"] = rate
+    return out
 
 
 def evaluate_gates(setup, rec: dict[str, NDArray]) -> dict[str, Any]:

@@ -184,8 +184,7 @@ def write_polar_file(p: Polar, path: str | Path, force: bool = False) -> Path:
     """Write ``p`` as JSON / CSV / .pol / .exp.txt (Expedition rows) / .txt (certificate),
     chosen by the file name."""
     from yachtsim.forces.errors import UserError
-
-    from yachtsim.cli.common import check_output_path, write_text_atomic
+    from yachtsim.forces.files import check_output_path, write_text_atomic
 
     path = Path(path)
     ext = path.suffix.lower()

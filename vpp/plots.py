@@ -22,7 +22,7 @@ def _plt():
 
 def _save(plt, fig, path: str | Path) -> Path:  # noqa: ANN001
     """PNG to a temporary name, then renamed: an interrupted run leaves no half file."""
-    from yachtsim.cli.common import write_atomic
+    from yachtsim.forces.files import write_atomic
 
     try:
         return write_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=110,

@@ -112,7 +112,7 @@ class Polar:
         return d
 
     def to_json_text(self) -> str:
-        from yachtsim.cli.common import to_json_text
+        from yachtsim.forces.files import to_json_text
 
         return to_json_text(self.to_json_dict())
 

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.boat import model
-from yachtsim.forces.errors import UserError, read_user_text
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.files import read_user_text
 
 _HINTS: dict[type, dict[str, Any]] = {}
 

@@ -27,7 +27,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-from yachtsim.forces.errors import UserError, read_user_text
+from yachtsim.forces.errors import UserError
+from yachtsim.forces.files import read_user_text
 
 MM = 1e-3
 FT100 = 0.3048 / 100.0

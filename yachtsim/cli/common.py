@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import json
-import math
-import os
 import sys
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.errors import UserError
+from yachtsim.forces.files import (  # noqa: F401 - re-exported for the subcommands
+    check_output_path,
+    json_clean,
+    to_json_text,
+    write_atomic,
+    write_text_atomic,
+)
 
 
 def float_list(text: str) -> list[float]:
@@ -28,67 +31,19 @@ def float_list(text: str) -> list[float]:
     return values
 
 
-def _clean(obj: Any) -> Any:
-    """Make numpy scalars/arrays and NaN JSON-safe (NaN -> null)."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        np = None
-    if np is not None:
-        if isinstance(obj, np.ndarray):
-            return _clean(obj.tolist())
-        if isinstance(obj, np.generic):
-            return _clean(obj.item())
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
 
 
 def print_json(obj: Any) -> None:
-    json.dump(_clean(obj), sys.stdout, indent=2)
+    json.dump(json_clean(obj), sys.stdout, indent=2)
     sys.stdout.write("\n")
 
 
-def to_json_text(obj: Any) -> str:
-    return json.dumps(_clean(obj), indent=2) + "\n"
 
 
-def check_output_path(path: str | os.PathLike[str], force: bool) -> Path:
-    """Refuse to overwrite an existing file unless ``force``; the parent must exist."""
-    p = Path(path)
-    if p.is_dir():
-        raise UserError(f"{p}: is a folder; give a file name for the output")
-    if p.exists() and not force:
-        raise UserError(f"{p}: already exists; pass --force to overwrite it")
-    if not p.parent.exists():
-        raise UserError(f"{p}: folder {p.parent} does not exist")
-    return p
 
 
-def write_atomic(path: str | os.PathLike[str], writer: Callable[[Path], None]) -> Path:
-    """Call ``writer(tmp_path)`` then rename onto ``path`` so a crash never leaves half a file."""
-    p = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".part", dir=p.parent or ".")
-    os.close(fd)
-    tmp_path = Path(tmp)
-    try:
-        writer(tmp_path)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp_path, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
-        os.replace(tmp_path, p)
-    finally:
-        if tmp_path.exists():
-            tmp_path.unlink()
-    return p
 
 
-def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
-    return write_atomic(path, lambda tmp: tmp.write_text(text))
 
 
 def check_distinct_outputs(outputs: dict[str, str | None], inputs: list[str],
