@@ -107,7 +107,12 @@ def test_canting_keel_and_dss():
     d = righting_moment(md, np.radians([10.0, 10.0]), [1.0, 20.0], 1.0).dss_Nm
     # 0.5 rho A CL arm V^2 cos(phi) = 0.5*1025*0.5*0.3*2*1*cos10 at 1 m/s; capped at high speed
     assert d[0] == pytest.approx(0.5 * 1025 * 0.5 * 0.3 * 2 * math.cos(math.radians(10)))
-    assert d[1] == pytest.approx(0.25 * 6500 * G * np.interp(25, [20, 30], [0.73, 0.96]))
+    # cap: 0.25 x the hull RM at 25 deg on the C1 (PCHIP) GZ curve: secants per degree
+    # 0.033 (10-20) 0.023 (20-30) 0.014 (30-40); slopes at 20 and 30 deg (harmonic means)
+    # 2 / (1/0.033 + 1/0.023) = 0.027107, 2 / (1/0.023 + 1/0.014) = 0.017405; midpoint of
+    # the Hermite cubic: (0.73 + 0.96)/2 + 10 (0.027107 - 0.017405)/8 = 0.857128 m
+    gz25 = 0.845 + 10 * (2 / (1 / 0.033 + 1 / 0.023) - 2 / (1 / 0.023 + 1 / 0.014)) / 8
+    assert d[1] == pytest.approx(0.25 * 6500 * G * gz25)
 
 
 def test_vcg_gives_gm_from_main_dimensions():

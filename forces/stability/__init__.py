@@ -7,8 +7,9 @@ from yachtsim.forces.stability.righting import (
     build_stability,
     default_rm1_kgm,
     righting_arm_m,
+    righting_arm_scalar,
     righting_moment,
 )
 
 __all__ = ["RMResult", "StabilityModel", "build_stability", "default_rm1_kgm", "righting_arm_m",
-           "righting_moment"]
+           "righting_arm_scalar", "righting_moment"]

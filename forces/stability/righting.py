@@ -34,6 +34,7 @@ from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg
 from yachtsim.forces.boat.model import Boat
 from yachtsim.forces.constants import DEG, KNOT, RHO_WATER, G
 from yachtsim.forces.errors import UserError
+from yachtsim.forces.interp import Cubic, pchip
 
 FT = 0.3048
 
@@ -48,6 +49,7 @@ class StabilityModel:
 
     heel_nodes_rad: np.ndarray  # GZ table, 0..pi
     gz_nodes_m: np.ndarray
+    gz: Cubic  # the C1 (PCHIP) GZ interpolant through the nodes, 0..pi (forces.interp)
     displacement_kg: float
     crew_kg: float
     crew_moment_kgm: float  # crew weight x arm, upright (eq. 4.30/4.31 without cos)
@@ -206,10 +208,11 @@ def build_stability(boat: Boat, hp: HullParameters, keel_canted: bool = False,
     ballast = k.ballast_kg if (k is not None and k.ballast_kg is not None) else 0.0
     cant = math.radians(k.max_cant_deg) if (k is not None and keel_canted) else 0.0
     depth = 0.85 * k.span_m if k is not None else 0.0
-    gz25 = float(np.interp(25 * DEG, h, gz))
+    gz_c = pchip(h, gz, "hold")
+    gz25 = float(gz_c(25 * DEG))
     dss_coef = 0.5 * RHO_WATER * st.dss_area_m2 * st.dss_cl * st.dss_arm_m
     return StabilityModel(
-        heel_nodes_rad=h, gz_nodes_m=gz, displacement_kg=disp, crew_kg=cw,
+        heel_nodes_rad=h, gz_nodes_m=gz, gz=gz_c, displacement_kg=disp, crew_kg=cw,
         crew_moment_kgm=moment, crew_arm_m=carm, rmv_coef=rmv_coef, ballast_kg=ballast,
         ballast_depth_m=depth, cant_rad=cant, dss_coef=dss_coef,
         dss_cap_nm=st.dss_max_fraction * disp * G * gz25, rm4_m=0.43 * hp.draft_max_m,
@@ -238,12 +241,26 @@ def _stab(model: object) -> StabilityModel:
 
 
 def righting_arm_m(model: object, heel_rad: np.ndarray) -> np.ndarray:
-    """GZ (m) in sailing trim, odd in heel, defined over (-pi, pi]."""
+    """GZ (m) in sailing trim, odd in heel, defined over (-pi, pi]: the C1 (PCHIP)
+    interpolant ``StabilityModel.gz`` of the GZ nodes (``forces.interp``), so the righting
+    moment has a continuous slope through every tabulated heel (no equilibrium sticks to a
+    table point). The simulator's restoring uses the same interpolant
+    (``StabilityModel.gz``; ``gz.scalar(abs(phi))`` for one float)."""
     s = _stab(model)
     h = np.asarray(heel_rad, float)
     a = np.abs(h)
     a = np.where(a > np.pi, 2 * np.pi - a, a)
-    return np.sign(h) * np.interp(a, s.heel_nodes_rad, s.gz_nodes_m)
+    return np.sign(h) * s.gz(a)
+
+
+def righting_arm_scalar(model: object, heel_rad: float) -> float:
+    """:func:`righting_arm_m` for one Python float (the simulator's single-boat path)."""
+    s = _stab(model)
+    a = abs(heel_rad)
+    if a > math.pi:
+        a = 2 * math.pi - a
+    g = s.gz.scalar(a)
+    return g if heel_rad >= 0 else -g
 
 
 def righting_moment(model: object, heel_rad: np.ndarray, speed_ms: np.ndarray,
