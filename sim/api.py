@@ -552,8 +552,10 @@ class ScenarioRun:
     setup: ScenarioSetup
     records: dict[str, NDArray]
     summary: dict[str, Any]
-    gates: dict[str, Any]  # name -> bool (n = 1) or per-member bool arrays
+    gates: dict[str, Any]  # name -> per-member bool arrays
     pacing: dict[str, Any]
+    gate_values: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """name -> {"value", "limit", "passed", "kind"} (:func:`sim.gates.gate_results`)."""
 
 
 def run_scenario(scn: Scenario | str, *, dt_s: float | None = None,
@@ -567,7 +569,7 @@ def run_scenario(scn: Scenario | str, *, dt_s: float | None = None,
 def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=None,
             progress=None) -> ScenarioRun:
     """Step a prepared scenario to its duration, then evaluate gates and the summary."""
-    from yachtsim.sim.gates import evaluate_gates, summarise
+    from yachtsim.sim.gates import evaluate_gates, gate_results, summarise
     from yachtsim.sim.realtime import Pacer
 
     sim = setup.sim
@@ -592,11 +594,13 @@ def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=No
         if progress is not None and i % 50 == 0:
             progress(i, steps)
     sim.record(False)
-    sim.recorder.rows.append(sim.observe())
+    sim.recorder.rows.append(sim.observe_arrays())
     if on_sample is not None:
         on_sample(sim)
     rec = sim.recorder.arrays()
-    gates = evaluate_gates(setup, rec)
+    values = gate_results(setup, rec)
+    gates = evaluate_gates(setup, rec, values)
     summary = summarise(setup, rec)
     pacing = pacer.report() if pacer is not None else {"realtime_target": None}
-    return ScenarioRun(setup=setup, records=rec, summary=summary, gates=gates, pacing=pacing)
+    return ScenarioRun(setup=setup, records=rec, summary=summary, gates=gates, pacing=pacing,
+                       gate_values=values)

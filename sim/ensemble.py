@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 from yachtsim.sim.api import ScenarioRun, execute, setup_scenario
+from yachtsim.sim.gates import member_gate_values
 from yachtsim.sim.scenario import Scenario
 
 
@@ -48,6 +49,7 @@ def run_ensemble(scn: Scenario | str, members: int | None = None, *, dt_s: float
         row = {k: (float(np.asarray(v)[i]) if isinstance(v, np.ndarray) else v)
                for k, v in run.summary.items()}
         row["gates"] = {k: bool(np.asarray(v)[i]) for k, v in run.gates.items()}
+        row["gate_values"] = member_gate_values(run.gate_values, i)
         row["member"] = i
         out.append(row)
     return EnsembleResult(run=run, members=out, wall_s=wall)

@@ -124,7 +124,7 @@ class RunLog:
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon)
 
     def sample(self, sim) -> None:
-        obs = sim.observe()
+        obs = sim.observe_arrays()
         frc = sim.forces() if self.forces else {}
         t = float(sim.t_s)
         for i, name in enumerate(self.names):

@@ -107,11 +107,17 @@ def apply_events(events: list[Event], t: float, cs: ControlState, ap, twa: NDArr
                 ap.ref = np.where(due & (np.abs(ap.ref) > np.pi / 2) & (ap.ref * side < 0),
                                   ap.ref + side * 2 * np.pi, ap.ref)
             ap.set_target(due, tgt, mode=0, turn_rate=rate)
+            if typ in ("tack", "gybe"):
+                ap.start_turn(due, twa)
             cs.mode = np.where(due, AP, cs.mode)
         elif typ == "heading":
             tgt = float(p["heading_deg"]) * DEG
-            unwrapped = psi + ((tgt - psi + np.pi) % (2 * np.pi) - np.pi)
-            ap.ref = np.where(due & (ap.mode != 1), psi, ap.ref)
+            # unwrapped next to the reference when it already steers a heading (the heading
+            # psi is wrapped, the reference is not), else next to the heading
+            held = (ap.mode == 1) & (cs.mode == AP)
+            base = np.where(held, ap.ref, psi)
+            unwrapped = base + ((tgt - base + np.pi) % (2 * np.pi) - np.pi)
+            ap.ref = np.where(due & ~held, psi, ap.ref)
             ap.set_target(due, unwrapped, mode=1, turn_rate=rate)
             cs.mode = np.where(due, AP, cs.mode)
         elif typ == "head_to_wind":
@@ -145,7 +151,7 @@ def apply_events(events: list[Event], t: float, cs: ControlState, ap, twa: NDArr
             if p.get("heading_deg") is not None:
                 tgt = float(p["heading_deg"]) * DEG
                 unwrapped = psi + ((tgt - psi + np.pi) % (2 * np.pi) - np.pi)
-                ap.ref = np.where(due, psi, ap.ref)
+                ap.ref = np.where(due, psi, ap.ref)  # engaged now: the reference starts here
                 ap.set_target(due, unwrapped, mode=1, turn_rate=rate)
             else:
                 s = np.where(twa >= 0, 1.0, -1.0)
@@ -184,6 +190,6 @@ def zigzag_rudder(cs: ControlState, twa: NDArray, ap) -> NDArray:
         mean = side * 0.5 * (z["low"] + z["high"])
         ap.ref = np.where(done, twa, ap.ref)
         ap.set_target(done, mean, mode=0)
-        ap.integ = np.where(done, 0.0, ap.integ)
+        ap.bias = np.where(done, cs.zz_center, ap.bias)  # bumpless: the steady helm
         cs.mode = np.where(done, AP, cs.mode)
     return cs.zz_center + cs.zz_sign * side * z["rudder"]

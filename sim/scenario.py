@@ -66,6 +66,8 @@ SCHEMA: dict[str, Any] = {
         "heel_hold_deg": POS, "turn_min_deg": POS, "turn_max_deg": POS,
         "min_speed_below_kn": NONNEG, "final_speed_below_kn": NONNEG,
         "twa_range_deg": PAIR, "distance_lost_max_m": NONNEG, "mean_speed_min_kn": NONNEG,
+        "sternway_max_kn": NONNEG, "final_twa_max_deg": POS, "zigzag_overshoot_max_deg": NONNEG,
+        "overshoot_max_deg": NONNEG, "settle_within_s": NONNEG,
     },
     "outputs": {"rate_hz": POS, "forces": BOOL, "origin_lat_deg": NUM, "origin_lon_deg": NUM},
     "dynamics": {"munk": BOOL, "heave_pitch": BOOL, "flog_cd": NONNEG},

@@ -50,8 +50,10 @@ def fast_apparent_wind(tws, twd, eta, nu, ce) -> tuple[NDArray, NDArray]:
 class Controls:
     """Commands for one step; ``None`` = from the controller / auto-trim. Broadcast to (n,).
 
+    Angles in degrees (``rudder_deg``, ``tab_deg``, ``cant_deg``, like the rest of the API) or
+    radians (``rudder_rad`` ...); giving both forms of one angle is an error (ValueError).
     ``crew`` is the windward fraction (1 = all crew fully to windward, ``docs/conventions.md``)
-    and ``cant_rad`` the canting-keel angle to windward;
+    and ``cant`` the canting-keel angle to windward;
     ``sheet`` 1 = trimmed, 0 = released; ``sail_set`` an index of the aero model's sail sets
     (-1: no sails).
     """
@@ -64,6 +66,19 @@ class Controls:
     sheet: Any = None
     sail_set: Any = None
     cant_rad: Any = None
+    rudder_deg: Any = None
+    tab_deg: Any = None
+    cant_deg: Any = None
+
+    def __post_init__(self) -> None:
+        for name in ("rudder", "tab", "cant"):
+            deg = getattr(self, name + "_deg")
+            if deg is None:
+                continue
+            if getattr(self, name + "_rad") is not None:
+                raise ValueError(f"Controls: give {name}_deg or {name}_rad, not both")
+            setattr(self, name + "_rad", np.asarray(deg, dtype=float) * DEG)
+            setattr(self, name + "_deg", None)
 
 
 @dataclass
@@ -122,7 +137,7 @@ class Simulation:
             self.cs.mode[:] = FIXED
             self.cs.rudder_fixed = st.act["rudder"].copy()
         self.autopilot.reset(obs["twa"], self.state.eta[:, 5], st.act["rudder"],
-                             st.nu[:, 0])
+                             self.speed_ms())
         self.recorder = Recorder(every=record_every or max(1, int(round(0.1 / self.dt_s))))
         self._f = lambda t, x, a: self.dyn.rhs(t, x, a, self.env)
 
@@ -151,7 +166,7 @@ class Simulation:
             self.cs.cmd[key] = st.act[key].copy()
         self.cs.cmd["crew_w"] = st.act["crew"] * np.where(obs["awa"] >= 0, 1.0, -1.0)
         self.cs.cmd["cant_w"] = st.act["cant"] * np.where(obs["awa"] >= 0, 1.0, -1.0)
-        self.autopilot.reset(obs["twa"], st.eta[:, 5], st.act["rudder"], st.nu[:, 0])
+        self.autopilot.reset(obs["twa"], st.eta[:, 5], st.act["rudder"], self.speed_ms())
 
     # ------------------------------------------------------------------ observation
     def _quick_obs(self) -> dict[str, NDArray]:
@@ -162,13 +177,40 @@ class Simulation:
         aws, awa = fast_apparent_wind(tws, twd, st.eta, st.nu, self._ce_body())
         return {"tws": tws, "twd": twd, "twa": twa, "awa": awa, "aws": aws}
 
+    def speed_ms(self) -> NDArray:
+        """Signed speed through the water (n,), m/s: the horizontal magnitude of the water
+        track, negative when the boat moves astern (``docs/conventions.md``)."""
+        st = self.state
+        eta, nu = st.eta, st.nu
+        phi, th = eta[:, 3], eta[:, 4]
+        cf, sf, ct, stt = np.cos(phi), np.sin(phi), np.cos(th), np.sin(th)
+        u, v, w = nu[:, 0], nu[:, 1], nu[:, 2]
+        ur = ct * u + stt * (sf * v + cf * w)  # heading frame (level), over ground
+        vr = cf * v - sf * w
+        if self.env.has_current:
+            cur = np.broadcast_to(self.env.current_ned_ms, (self.n, 3))
+            psi = eta[:, 5]
+            cp, sp = np.cos(psi), np.sin(psi)
+            ur = ur - (cp * cur[:, 0] + sp * cur[:, 1])
+            vr = vr - (-sp * cur[:, 0] + cp * cur[:, 1])
+        return np.where(ur < 0.0, -1.0, 1.0) * np.hypot(ur, vr)
+
     def _ce_body(self) -> NDArray:
         x, z = self.dyn.sail_ce_file
         m = self.dyn.mass
         return np.array([m.x_cg_m - x, 0.0, m.z_cg_m - z])
 
-    def observe(self) -> dict[str, NDArray]:
-        """Everything a user or a log wants, (n,) arrays (SI and edge units)."""
+    def observe(self) -> dict[str, Any]:
+        """Everything a user wants to read (SI and edge units, ``docs/sim.md``): plain floats
+        for one boat, (n,) arrays for an ensemble (:meth:`observe_arrays` always gives
+        arrays)."""
+        obs = self.observe_arrays()
+        if self.n == 1:
+            return {k: float(v[0]) for k, v in obs.items()}
+        return obs
+
+    def observe_arrays(self) -> dict[str, NDArray]:
+        """:meth:`observe` as (n,) arrays for every n (logs and recorders)."""
         st = self.state
         q = self._quick_obs()
         eta, nu = st.eta, st.nu
@@ -179,7 +221,9 @@ class Simulation:
         psi = eta[:, 5]
         ur = wn * np.cos(psi) + we * np.sin(psi)
         vr = -wn * np.sin(psi) + we * np.cos(psi)
-        stw = np.hypot(ur, vr)
+        # signed speed through the water: horizontal magnitude, negative astern
+        # (docs/conventions.md)
+        stw = np.where(ur < 0.0, -1.0, 1.0) * np.hypot(ur, vr)
         cog = np.arctan2(vel[:, 1], vel[:, 0])
         sog = np.hypot(vel[:, 0], vel[:, 1])
         # VMG: velocity component towards the wind (positive upwind) along TWD
@@ -237,7 +281,7 @@ class Simulation:
         ap = self.autopilot
         apply_events(self.events, self.t_s, cs, ap, q["twa"], st.eta[:, 5], self._sail_index)
         cmd = cs.cmd
-        rud = ap.command(self.dt_s, st.eta[:, 5], st.nu[:, 5], q["twd"], st.nu[:, 0])
+        rud = ap.command(self.dt_s, st.eta[:, 5], st.nu[:, 5], q["twd"], self.speed_ms())
         mode = cs.mode
         if np.any(mode != AP):
             if cs.table is not None:
@@ -294,7 +338,7 @@ class Simulation:
     def step(self, controls: Controls | None = None) -> BoatState:
         """Advance one step of ``dt_s``; returns the new state."""
         if self.k % self.recorder.every == 0 and self.recorder.every > 0 and self._recording:
-            self.recorder.rows.append(self.observe())
+            self.recorder.rows.append(self.observe_arrays())
         cmd = self._commands(controls)
         st = self.state
         act0 = st.act

@@ -95,3 +95,8 @@ def test_cli_realtime_pacing_and_ensemble_json(tmp_path, capsys):
     assert obj["pacing"]["realtime_target"] == 10.0
     assert obj["pacing"]["overruns"] >= 0
     assert len(obj["per_member"]["distance_lost_m"]) == 3
+    gv = obj["gate_values"]["speed_hold_pct"]
+    assert gv["passed"] is True and gv["limit"] == 2.0 and 0 <= gv["member"] < 3
+    assert gv["value"] == pytest.approx(max(obj["per_member"]["gate_values"]["speed_hold_pct"]
+                                            ["value"]))
+    assert len(obj["per_member"]["gate_values"]["speed_hold_pct"]["passed"]) == 3

@@ -79,8 +79,8 @@ def test_autopilot_tack_reference_goes_through_head_to_wind_and_antiwindup():
     assert np.all(np.diff(refs) <= 1e-12)  # monotone from +0.7 to -0.7 through 0
     assert refs[-1] == pytest.approx(-0.7)
     assert np.max(np.abs(np.diff(refs))) <= 10 * DEG * 0.05 + 1e-12
-    # saturated command: the integral stops growing
-    assert abs(ap.g.ki * ap.integ[0]) <= ap.g.max_rudder_rad + 1e-12
+    # saturated command: the integral (kept as a rudder angle) stays within the rudder range
+    assert abs(ap.bias[0]) <= ap.g.max_rudder_rad + 1e-12
 
 
 def test_pacer_counts_overruns_against_absolute_deadlines():
@@ -118,13 +118,14 @@ def test_single_boat_autopilot_path_equals_batched_path():
     for ap in (one, two):
         ap.reset(np.full(ap.n, 0.7), np.zeros(ap.n), np.full(ap.n, 0.05), np.full(ap.n, 3.0))
         ap.set_target(np.ones(ap.n, bool), np.full(ap.n, -0.7))
-    for _ in range(300):
-        psi, r, twd, u = rng.uniform(-1, 1), rng.uniform(-0.2, 0.2), 0.7, rng.uniform(1, 4)
+        ap.start_turn(np.ones(ap.n, bool), np.full(ap.n, 0.7))
+    for _ in range(300):  # speeds through rest and astern too
+        psi, r, twd, u = rng.uniform(-1, 1), rng.uniform(-0.2, 0.2), 0.7, rng.uniform(-1, 4)
         a = one.command(0.05, np.array([psi]), np.array([r]), np.array([twd]), np.array([u]))
         b = two.command(0.05, np.array([psi, 0.3]), np.array([r, 0.0]), np.array([twd, twd]),
                         np.array([u, 2.0]))
         assert a[0] == pytest.approx(b[0], abs=1e-12)
-        assert one.integ[0] == pytest.approx(two.integ[0], abs=1e-12)
+        assert one.bias[0] == pytest.approx(two.bias[0], abs=1e-12)
         assert one.ref[0] == pytest.approx(two.ref[0], abs=1e-12)
 
 
@@ -143,3 +144,35 @@ def test_single_boat_apparent_wind_path_equals_batched_path():
     assert np.allclose(a2, aws) and np.allclose(w2, awa)
     a1, w1 = fast_apparent_wind(tws[:1], twd[:1], eta[:1], nu[:1], ce)
     assert a1[0] == pytest.approx(aws[0], abs=1e-12) and w1[0] == pytest.approx(awa[0], abs=1e-12)
+
+
+def test_autopilot_hands_the_steady_helm_over_to_the_new_tack():
+    """The integral (the steady helm, 4 deg on starboard tack) is mirrored when the TWA changes
+    sign in a tack; before, the old tack's correction stayed and every tack overshot."""
+    g = AutopilotGains()
+    ap = Autopilot(1, g, "twa")
+    ap.reset(np.array([0.7]), np.array([-0.7]), np.array([4 * DEG]), np.array([4.0]))
+    assert ap.bias[0] == pytest.approx(4 * DEG)  # bumpless start
+    ap.set_target(np.array([True]), np.array([-0.7]))
+    ap.start_turn(np.array([True]), np.array([0.7]))
+    twd = np.array([0.0])
+    ap.command(0.02, np.array([-0.1]), np.zeros(1), twd, np.array([4.0]))  # TWA +0.1: not yet
+    assert ap.bias[0] > 0.0
+    ap.command(0.02, np.array([0.1]), np.zeros(1), twd, np.array([4.0]))  # through head to wind
+    assert ap.bias[0] < 0.0 and abs(ap.bias[0] + 4 * DEG) < 0.2 * DEG
+    assert ap.handover[0] == 0.0
+
+
+def test_autopilot_reverses_the_rudder_astern_and_centres_it_at_rest():
+    g = AutopilotGains(ki=0.0)
+    cmds = {}
+    for v in (3.0, 0.0, -1.0):
+        ap = Autopilot(1, g, "heading")
+        ap.reset(np.zeros(1), np.zeros(1))
+        ap.set_target(np.array([True]), np.array([0.2]))
+        ap.ref = np.array([0.2])  # a heading error of +0.2 rad: turn to starboard
+        cmds[v] = float(ap.command(0.02, np.zeros(1), np.zeros(1), np.zeros(1),
+                                   np.array([v]))[0])
+    assert cmds[3.0] > 0.0  # ahead: rudder to starboard turns the bow to starboard
+    assert cmds[-1.0] < 0.0  # astern the rudder's effect reverses
+    assert cmds[0.0] == 0.0  # at rest it has none

@@ -120,5 +120,13 @@ def test_cli_failed_gate_exits_1(tmp_path, capsys):
                  'tws_kn = 12.0\n[initial]\ntwa_deg = 45.0\nsail_set = "main+jib"\n'
                  '[gates]\npeak_heel_max_deg = 1.0\n')
     assert main(["run", str(p), "--no-log"]) == 1
-    assert "FAIL  peak_heel_max_deg" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    line = next(ln for ln in out.splitlines() if "peak_heel_max_deg" in ln)
+    # each gate prints its measured value against its limit
+    assert line.split()[0] == "FAIL" and line.rstrip().endswith("deg <= 1 deg")
+    assert float(line.split()[2]) > 1.0
+    assert main(["run", str(p), "--no-log", "--json"]) == 1
+    obj = json.loads(capsys.readouterr().out)
+    gv = obj["gate_values"]["peak_heel_max_deg"]
+    assert gv["passed"] is False and gv["limit"] == 1.0 and gv["value"] > 1.0
 

@@ -50,7 +50,8 @@ def _default_log_path(name: str) -> Path:
     return p
 
 
-def _progress_printer(enabled: bool):
+def _progress_printer(enabled: bool, dt_s: float = 0.0):
+    """Progress on stderr (after 2 s): bar, simulated time of total, wall time and ETA."""
     import time
 
     if not enabled:
@@ -65,12 +66,15 @@ def _progress_printer(enabled: bool):
         state["shown"] = True
         frac = i / max(total, 1)
         bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f} %  {el:6.1f} s")
+        eta = el * (total - i) / i if i > 0 else float("nan")
+        sim_t = f"  sim {i * dt_s:6.1f} / {total * dt_s:.1f} s" if dt_s > 0 else ""
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f} %{sim_t}  wall {el:6.1f} s  "
+                         f"ETA {eta:5.1f} s")
         sys.stderr.flush()
 
     def done() -> None:
         if state["shown"]:
-            sys.stderr.write("\r" + " " * 60 + "\r")
+            sys.stderr.write("\r" + " " * 90 + "\r")
             sys.stderr.flush()
 
     show.done = done  # type: ignore[attr-defined]
@@ -83,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import check_distinct_outputs, check_output_path, print_json
     from yachtsim.forces.errors import UserError
     from yachtsim.sim.api import setup_scenario
+    from yachtsim.sim.gates import gate_values_json
     from yachtsim.sim.logging import RunLog
     from yachtsim.sim.scenario import load_scenario
 
@@ -104,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{out_path}: -o must name an .mcap file")
     rrd_path = check_output_path(args.rerun, args.force) if args.rerun else None
     setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members)
-    progress = _progress_printer(not args.json and sys.stderr.isatty())
+    progress = _progress_printer(not args.json and sys.stderr.isatty(), setup.sim.dt_s)
     log = RunLog(setup, out_path, rrd_path, spawn=args.spawn) \
         if (out_path or rrd_path or args.spawn) else None
     try:
@@ -135,7 +140,8 @@ def run(args: argparse.Namespace) -> int:
         obj: dict[str, Any] = {
             "scenario": str(scn.path), "name": scn.name, "boat": str(setup.boat.name),
             "members": n, "dt_s": setup.sim.dt_s,
-            "gates": gate_ok, "passed": ok,
+            "gates": gate_ok, "gate_values": gate_values_json(result.gate_values),
+            "passed": ok,
             "log": str(out_path) if out_path else None,
             "rerun": str(rrd_path) if rrd_path else None,
             "pacing": result.pacing,
@@ -153,15 +159,47 @@ def run(args: argparse.Namespace) -> int:
             obj["per_member"] = {k: np.asarray(v).tolist() for k, v in summ.items()
                                  if isinstance(v, np.ndarray)}
             obj["per_member"]["gates"] = {k: np.asarray(v).tolist() for k, v in gates.items()}
+            obj["per_member"]["gate_values"] = {
+                k: {"value": np.asarray(v["value"], float).tolist(), "limit": v["limit"],
+                    "passed": np.asarray(v["passed"], bool).tolist()}
+                for k, v in result.gate_values.items()}
         obj["notes"] = list(setup.dyn.notes) + (setup.info.notes if setup.info else [])
         print_json(obj)
         return 0 if ok else 1
-    _print_summary(setup, summ, gates, result.pacing, out_path, rrd_path)
+    _print_summary(setup, summ, result.gate_values, result.pacing, out_path, rrd_path)
     return 0 if ok else 1
 
 
-def _print_summary(setup, summ, gates, pacing, out_path, rrd_path) -> None:
+_UNITS = (("_pct", "%"), ("_deg", "deg"), ("_kn", "kn"), ("_s", "s"), ("_m", "m"))
+
+
+def _num(v: Any, unit: str) -> str:
+    import math
+
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "never" if unit == "s" else "n/a"
+    return f"{v:.1f} {unit}".rstrip()
+
+
+def gate_line(name: str, rec: dict[str, Any]) -> str:
+    """One gate as printed by `yachtsim run`: measured value against its limit."""
+    v, lim = rec["value"], rec["limit"]
+    unit = next((u for suf, u in _UNITS if name.endswith(suf)), "")
+    if name == "speed_recovered":
+        return (f"{_num(v[0], '%')} of polar on the target TWA, {lim[0]:g} % reached "
+                f"after {_num(v[1], 's')} (limit {lim[0]:g} % within {lim[1]:g} s)")
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, list):
+        return f"[{_num(v[0], '')}, {_num(v[1], '')}] {unit} within [{lim[0]:g}, {lim[1]:g}]"
+    op = ">=" if rec.get("kind") == "min" else "<="
+    return f"{_num(v, unit)} {op} {lim:g} {unit}".rstrip()
+
+
+def _print_summary(setup, summ, gate_values, pacing, out_path, rrd_path) -> None:
     import numpy as np
+
+    from yachtsim.sim.gates import gate_values_json
 
     n = setup.sim.n
 
@@ -176,8 +214,10 @@ def _print_summary(setup, summ, gates, pacing, out_path, rrd_path) -> None:
     print(f"scenario      {scn.name}  ({scn.path})")
     print(f"boat          {setup.boat.name}   members {n}   dt {setup.sim.dt_s:g} s")
     if setup.info is not None:
-        print(f"initial state {setup.info.source}: TWA {f(summ['initial_twa_deg'], '{:.1f}')} deg,"
-              f" speed {f(summ['polar_speed_kn'])} kn (VPP {f(summ['vpp_speed_kn'])} kn)")
+        print(f"initial state {setup.info.source}: TWA {f(summ['initial_twa_deg'], '{:.1f}')} deg"
+              f" from the heading ({f(summ['initial_track_twa_deg'], '{:.1f}')} deg from the "
+              f"water track), speed {f(summ['polar_speed_kn'])} kn "
+              f"(VPP {f(summ['vpp_speed_kn'])} kn)")
     print(f"duration      {summ['duration_s']:.1f} s")
     print(f"distance      {f(summ['distance_m'], '{:.1f}')} m")
     print(f"speed         mean {f(summ['mean_speed_kn'])} kn, min {f(summ['min_speed_kn'])} kn,"
@@ -191,13 +231,17 @@ def _print_summary(setup, summ, gates, pacing, out_path, rrd_path) -> None:
         print(f"real time     x{pacing['realtime_target']:g} target, achieved "
               f"x{pacing['realtime_factor']:.2f}, {pacing['overruns']} overrun(s), max late "
               f"{pacing['max_late_s'] * 1000:.1f} ms")
-    if gates:
-        print("gates")
-        for k, v in gates.items():
-            a = np.asarray(v)
-            status = "PASS" if a.all() else "FAIL"
-            extra = f"  ({int(a.sum())}/{a.size} members)" if a.size > 1 else ""
-            print(f"  {status}  {k}{extra}")
+    if gate_values:
+        print("gates         measured value against its limit" + (
+            " (the deciding member of the ensemble)" if n > 1 else ""))
+        recs = gate_values_json(gate_values)
+        width = max(len(k) for k in recs)
+        for k, rec in recs.items():
+            a = np.asarray(gate_values[k]["passed"])
+            status = "PASS" if rec["passed"] else "FAIL"
+            extra = f"  ({int(a.sum())}/{a.size} members pass; member {rec['member']})" \
+                if a.size > 1 else ""
+            print(f"  {status}  {k:<{width}}  {gate_line(k, rec)}{extra}")
     if out_path:
         print(f"log           {out_path}")
     if rrd_path:

@@ -1,0 +1,204 @@
+"""Manoeuvre figures of a track, and the manoeuvre table of a boat (tacks and gybes by TWS).
+
+:func:`manoeuvre_metrics` measures one manoeuvre on plain arrays (a simulated run or a
+recorded track: replay uses it too); :func:`manoeuvre_table` runs the simulator for a boat,
+a list of wind speeds and manoeuvre kinds and returns one plain record per run
+(``benchmarks/manoeuvres.py`` prints it, ``docs/sim.md`` shows it).
+
+Definitions (``docs/sim.md``, "Manoeuvre table"):
+
+* **heading change time**: from the first time the heading has turned 10 % of the total
+  change to the first time it has turned 90 % (the total is the change from the entry heading
+  to the mean heading of the last 5 s of the window);
+* **minimum speed**: the lowest signed speed through the water after the manoeuvre starts,
+  in % of the entry speed;
+* **distance and time lost**: :func:`yachtsim.sim.losses.distance_lost` from the manoeuvre
+  start to the end of the window, against sailing on at the entry velocity over ground
+  along the reference direction (the wind axis; the course on a reach);
+* **peak heel above steady**: the largest abs(heel) after the start minus the entry abs(heel);
+* **peak rudder**: the largest abs(rudder angle) after the start;
+* **overshoot**: how far the TWA goes past the new target in the direction of the turn
+  (0 when it never passes it); the target is the mirror of the entry TWA unless given;
+* **settle time**: from the first time the TWA reaches the target band (``band_deg``, 2 deg)
+  to the last time it is outside it (0 when it stays inside once reached).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from yachtsim.forces.constants import DEG
+from yachtsim.sim.losses import distance_lost, reference_direction
+
+KINDS = ("tack", "gybe")
+DEFAULT_TWS_KN = (4.0, 8.0, 12.0, 16.0, 20.0, 25.0)
+
+
+def _a(x: ArrayLike) -> np.ndarray:
+    return np.asarray(x, dtype=float).reshape(-1)
+
+
+def manoeuvre_metrics(t_s: ArrayLike, heading_deg: ArrayLike, twa_deg: ArrayLike,
+                      speed_kn: ArrayLike, heel_deg: ArrayLike, rudder_deg: ArrayLike,
+                      north_m: ArrayLike, east_m: ArrayLike, vn_ms: ArrayLike,
+                      ve_ms: ArrayLike, twd_deg: ArrayLike, t_manoeuvre_s: float,
+                      loa_m: float, target_twa_deg: float | None = None,
+                      band_deg: float = 2.0) -> dict[str, float]:
+    """Figures of one manoeuvre starting at ``t_manoeuvre_s`` (one boat, 1-D arrays of equal
+    length, the track from before the start to the end of the window). Returns a dict of
+    floats (NaN where a figure does not exist, e.g. the target is never reached)."""
+    t = _a(t_s)
+    hd = np.unwrap(_a(heading_deg) * DEG) / DEG
+    twa = np.unwrap(_a(twa_deg) * DEG) / DEG
+    spd, heel, rud = _a(speed_kn), _a(heel_deg), _a(rudder_deg)
+    i0 = int(np.clip(np.searchsorted(t, t_manoeuvre_s - 1e-9), 0, t.size - 1))
+    after = np.arange(t.size) >= i0
+    tail = t >= t[-1] - 5.0
+    turn = float(np.mean(hd[tail]) - hd[i0])
+    frac = (hd - hd[i0]) / turn if abs(turn) > 1e-9 else np.zeros_like(hd)
+
+    def first(mask: np.ndarray) -> float:
+        idx = np.flatnonzero(mask & after)
+        return float(t[idx[0]]) if idx.size else float("nan")
+
+    t10, t90 = first(frac >= 0.1), first(frac >= 0.9)
+    twa0 = float(twa[i0])
+    if target_twa_deg is None:
+        target = -twa0  # the other tack / gybe at the mirrored angle
+    else:
+        target = float(target_twa_deg)
+    # the unwrapped target on the side the turn goes to (a gybe from +150 goes to +210)
+    fin = float(np.mean(twa[tail]))
+    target_u = target + 360.0 * np.round((fin - target) / 360.0)
+    sgn = 1.0 if target_u >= twa0 else -1.0
+    past = (twa - target_u) * sgn
+    reached = after & (past >= -band_deg)
+    overshoot = float(max(0.0, np.max(past[after]))) if reached.any() else float("nan")
+    if reached.any():
+        ir = int(np.flatnonzero(reached)[0])
+        outside = np.flatnonzero((np.abs(twa - target_u) > band_deg) & (np.arange(t.size) >= ir))
+        settle = float(t[outside[-1]] - t[ir]) if outside.size else 0.0
+        t_reach = float(t[ir])
+    else:
+        settle, t_reach = float("nan"), float("nan")
+    entry_speed = float(spd[i0])
+    twd0 = float(_a(twd_deg)[i0]) * DEG
+    vn, ve = _a(vn_ms), _a(ve_ms)
+    course = float(np.arctan2(ve[i0], vn[i0]))
+    d = float(reference_direction(twd0, twa0 * DEG, course))
+    rate = float(vn[i0] * np.cos(d) + ve[i0] * np.sin(d))
+    lost = distance_lost(_a(north_m), _a(east_m), t, i0, t.size - 1, d, rate, loa_m)
+    return {
+        "entry_twa_deg": twa0, "entry_speed_kn": entry_speed, "target_twa_deg": target,
+        "turn_deg": turn,
+        "heading_change_s": t90 - t10,
+        "min_speed_pct": 100.0 * float(np.min(spd[after])) / entry_speed
+        if entry_speed > 0 else float("nan"),
+        "distance_lost_m": float(lost["distance_lost_m"]),
+        "distance_lost_boat_lengths": float(lost["distance_lost_boat_lengths"]),
+        "time_lost_s": float(lost["time_lost_s"]),
+        "peak_heel_above_steady_deg": float(np.max(np.abs(heel[after])) - abs(heel[i0])),
+        "peak_rudder_deg": float(np.max(np.abs(rud[after]))),
+        "overshoot_deg": overshoot,
+        "settle_s": settle,
+        "reach_target_s": t_reach - t_manoeuvre_s,
+        "final_twa_deg": float(_a(twa_deg)[-1]),
+        "final_speed_pct": 100.0 * float(np.mean(spd[tail])) / entry_speed
+        if entry_speed > 0 else float("nan"),
+    }
+
+
+def _sail_set_for(boat: Any, kind: str) -> str | None:
+    """Upwind: the first upwind set; a gybe: the first spinnaker set, else the first set."""
+    from yachtsim.sim.api import vpp_forces
+
+    bf = vpp_forces(boat)
+    if bf is None:
+        return None
+    want = "upwind" if kind == "tack" else "spinnaker"
+    for name, k in zip(bf.sail_sets, bf.kinds, strict=False):
+        if k == want:
+            return name
+    return bf.sail_sets[0]
+
+
+def manoeuvre_scenario(boat_path: str | Path, kind: str, tws_kn: float, *,
+                       t_manoeuvre_s: float = 5.0, after_s: float = 60.0,
+                       dt_s: float = 0.05, sail_set: str | None = None,
+                       extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The scenario (as a dict for :func:`sim.scenario.scenario_from_dict`) of one table cell:
+    steady at the beat (tack) or run (gybe) angle of the simulated model, the manoeuvre at
+    ``t_manoeuvre_s``, ``after_s`` seconds after it."""
+    if kind not in KINDS:
+        raise ValueError(f"kind {kind!r}: allowed {KINDS}")
+    data: dict[str, Any] = {
+        "name": f"{kind}-{tws_kn:g}kn", "boat": str(boat_path),
+        "duration_s": t_manoeuvre_s + after_s, "dt_s": dt_s, "seed": 1,
+        "wind": {"tws_kn": float(tws_kn)},
+        "initial": {"mode": "steady", "twa_deg": "beat" if kind == "tack" else "run"},
+        "manoeuvres": [{"type": kind, "t_s": t_manoeuvre_s}],
+    }
+    if sail_set is not None:
+        data["initial"]["sail_set"] = sail_set
+    for key, val in (extra or {}).items():
+        if isinstance(val, dict):
+            data.setdefault(key, {}).update(val)
+        else:
+            data[key] = val
+    return data
+
+
+def manoeuvre_table(boat: Any, tws_kn: Sequence[float] = DEFAULT_TWS_KN,
+                    kinds: Sequence[str] = KINDS, *, dt_s: float = 0.05,
+                    after_s: float = 60.0, extra: dict[str, Any] | None = None
+                    ) -> list[dict[str, Any]]:
+    """Simulate every (kind, TWS) of ``boat`` (a ``Boat`` or a boat-file path) and return one
+    plain record per run: ``boat``, ``kind``, ``tws_kn``, ``sail_set``, ``loa_m`` and the
+    figures of :func:`manoeuvre_metrics` (a run that fails gives ``error``)."""
+    from yachtsim.forces.boat import Boat, load_boat
+    from yachtsim.forces.errors import UserError
+    from yachtsim.sim.api import execute, setup_scenario
+    from yachtsim.sim.scenario import scenario_from_dict
+
+    if isinstance(boat, Boat):
+        path = Path(boat.source_file)
+        b = boat
+    else:
+        path = Path(boat).resolve()
+        b = load_boat(path)
+    out: list[dict[str, Any]] = []
+    t_m = 5.0
+    for kind in kinds:
+        sset = _sail_set_for(b, kind)
+        for tws in tws_kn:
+            rec: dict[str, Any] = {"boat": b.name, "kind": kind, "tws_kn": float(tws),
+                                   "sail_set": sset, "loa_m": float(b.hull.loa_m)}
+            data = manoeuvre_scenario(path.resolve(), kind, tws, t_manoeuvre_s=t_m,
+                                      after_s=after_s, dt_s=dt_s, sail_set=sset, extra=extra)
+            try:
+                run = execute(setup_scenario(scenario_from_dict(data, path.parent / "m.toml")))
+            except UserError as exc:
+                rec["error"] = str(exc)
+                out.append(rec)
+                continue
+            r = {k: v[:, 0] for k, v in run.records.items()}
+            rec.update(manoeuvre_metrics(
+                r["t_s"], r["heading_deg"], r["twa_deg"], r["speed_kn"], r["heel_deg"],
+                r["rudder_deg"], r["north_m"], r["east_m"], r["vn_ms"], r["ve_ms"],
+                r["twd_deg"], t_m, float(run.setup.dyn.hp.loa_m)))
+            rec["entry_heel_deg"] = float(abs(r["heel_deg"][0]))
+            rec["entry_rudder_deg"] = float(r["rudder_deg"][0])
+            rec["min_speed_kn"] = float(np.min(r["speed_kn"]))
+            rec["vpp_speed_kn"] = float(run.summary.get("vpp_speed_kn", np.nan)) \
+                if np.ndim(run.summary.get("vpp_speed_kn", np.nan)) == 0 else \
+                float(np.asarray(run.summary["vpp_speed_kn"]).reshape(-1)[0])
+            out.append(rec)
+    return out
+
+
+__all__ = ["KINDS", "DEFAULT_TWS_KN", "manoeuvre_metrics", "manoeuvre_scenario",
+           "manoeuvre_table"]
