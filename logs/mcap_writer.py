@@ -6,7 +6,8 @@ Topics (``<boat>`` is the boat's name, default ``"boat"``):
   ``world`` -> ``<boat>`` (body frame: x fwd, y stbd, z down), ``<boat>`` -> ``<boat>/<part>``.
 * ``/<boat>/pose`` ``foxglove.PoseInFrame`` (in ``world``), ``/<boat>/fix`` ``foxglove.LocationFix``
   (WGS-84 from the configured origin, pymap3d), ``/<boat>/scene`` ``foxglove.SceneUpdate``.
-* ``/<boat>/state|controls|forces|wind``: JSON-schema channels (``yachtsim.State`` ...).
+* ``/<boat>/state|controls|forces|wind|race``: JSON-schema channels (``yachtsim.State`` ...;
+  ``race``: the start-line numbers of ``yachtsim live``).
 
 ``log_time = start_epoch_ns + round(t_s * 1e9)``; nothing reads the wall clock and
 compression is single-threaded, so identical calls give byte-identical files.
@@ -43,7 +44,7 @@ DEFAULT_START_EPOCH_NS = 1_767_225_600_000_000_000  # 2026-01-01T00:00:00Z
 DEFAULT_CHUNK_SIZE = 256 * 1024
 _NUMBER_TYPES = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
 _TITLES = {"state": "yachtsim.State", "controls": "yachtsim.Controls",
-           "forces": "yachtsim.Forces", "wind": "yachtsim.Wind"}
+           "forces": "yachtsim.Forces", "wind": "yachtsim.Wind", "race": "yachtsim.Race"}
 
 
 def _clean_value(v: Any) -> Any:
@@ -241,6 +242,16 @@ class RunWriter:
 
     def write_wind(self, boat: str, t_s: float, wind: Mapping[str, float]) -> None:
         self._write_json(boat, "wind", t_s, wind)
+
+    def write_race(self, boat: str, t_s: float, race: Mapping[str, float]) -> None:
+        """``/<boat>/race``: start-line and boat-on-boat numbers of a live session."""
+        self._write_json(boat, "race", t_s, race)
+
+    @property
+    def context(self) -> Any:
+        """The foxglove-sdk context the channels log to: a live server started with it
+        (``foxglove.start_server(context=w.context)``) serves the same channels."""
+        return self._ctx
 
     def write_pose(self, boat: str, t_s: float, north_m: float, east_m: float, down_m: float,
                    roll_rad: float, pitch_rad: float, yaw_rad: float) -> None:

@@ -12,8 +12,8 @@ from collections.abc import Mapping
 import numpy as np
 from yachtsim.logs.frames import enu_flu_to_ned_frd, geodetic_to_ned, ned_to_geodetic, quat_to_euler
 
-GROUPS: tuple[str, ...] = ("controls", "forces", "wind", "pose", "fix", "parts")
-JSON_GROUPS: tuple[str, ...] = ("controls", "forces", "wind")
+GROUPS: tuple[str, ...] = ("controls", "forces", "wind", "race", "pose", "fix", "parts")
+JSON_GROUPS: tuple[str, ...] = ("controls", "forces", "wind", "race")
 POSE_FIELDS: tuple[str, ...] = ("north_m", "east_m", "down_m", "roll_rad", "pitch_rad", "yaw_rad")
 
 Track = Mapping[str, np.ndarray]

@@ -80,7 +80,13 @@ def sheet_angles_rad(awa_deg: float) -> tuple[float, float]:
 
 class RunLog:
     def __init__(self, setup, mcap_path: Path | None, rrd_path: Path | None,
-                 forces: bool | None = None, spawn: bool = False) -> None:
+                 forces: bool | None = None, spawn: bool = False,
+                 origin_deg: tuple[float, float] | None = None,
+                 start_epoch_ns: int | None = None,
+                 metadata: dict[str, dict[str, str]] | None = None) -> None:
+        """``origin_deg`` / ``start_epoch_ns`` override the scenario's geographic origin and the
+        default epoch of sim time 0 (a live session: the real UTC time, a followed master's
+        origin); ``metadata`` adds MCAP metadata records."""
         self.setup = setup
         self.mcap_path = Path(mcap_path) if mcap_path else None
         self.rrd_path = Path(rrd_path) if rrd_path else None
@@ -93,6 +99,8 @@ class RunLog:
         self.rows: list[dict[str, Any]] = []
         lat = float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0]))
         lon = float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1]))
+        if origin_deg is not None:
+            lat, lon = float(origin_deg[0]), float(origin_deg[1])
         if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 360.0):
             from yachtsim.forces.errors import UserError
 
@@ -107,8 +115,9 @@ class RunLog:
 
             self.tmp = self.mcap_path.with_name(f".{self.mcap_path.name}.{os.getpid()}.part")
             scn = setup.scenario
-            self.writer = RunWriter(self.tmp, origin_lat_deg=lat, origin_lon_deg=lon,
-                                    metadata={"run": {
+            extra = {} if start_epoch_ns is None else {"start_epoch_ns": int(start_epoch_ns)}
+            self.writer = RunWriter(self.tmp, origin_lat_deg=lat, origin_lon_deg=lon, **extra,
+                                    metadata={**(metadata or {}), "run": {
                 "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
                 "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
                 "members": str(n), "yachtsim_version": __version__}}, overwrite=True)
@@ -121,7 +130,8 @@ class RunLog:
             from yachtsim.logs.rerun_view import LiveView
 
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
-                                 spawn=True, origin_lat_deg=lat, origin_lon_deg=lon)
+                                 spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
+                                 start_epoch_ns=start_epoch_ns)
 
     def sample(self, sim) -> None:
         obs = sim.observe_arrays()

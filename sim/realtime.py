@@ -45,6 +45,11 @@ class Pacer:
             return
         self.sleep(-late)
 
+    def shift(self, wall_s: float) -> None:
+        """Move the schedule by ``wall_s`` (> 0: later deadlines, the loop waits; < 0: earlier,
+        it catches up), e.g. to follow another process's clock."""
+        self.t0 += float(wall_s)
+
     def report(self) -> dict[str, float | int]:
         wall = self.clock() - self.t0 + self.k0 * self.dt_wall
         sim_s = self.steps * self.dt_wall * self.factor

@@ -69,6 +69,8 @@ SCHEMA: dict[str, Any] = {
         "sternway_max_kn": NONNEG, "final_twa_max_deg": POS, "zigzag_overshoot_max_deg": NONNEG,
         "overshoot_max_deg": NONNEG, "settle_within_s": NONNEG,
     },
+    "start": {"pin_m": PAIR, "committee_m": PAIR, "pin_deg": PAIR, "committee_deg": PAIR,
+              "gun_s": NONNEG},
     "outputs": {"rate_hz": POS, "forces": BOOL, "origin_lat_deg": NUM, "origin_lon_deg": NUM},
     "dynamics": {"munk": BOOL, "heave_pitch": BOOL, "flog_cd": NONNEG},
     "ensemble": {"members": INT, "seed": INT, "time_spread_s": PAIR, "turn_rate_deg_s": PAIR,
@@ -250,6 +252,12 @@ def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
         pr = data.get(sec, {}).get(key)
         if pr is not None and pr[0] > pr[1]:
             problems.append(f"{file}: {sec}.{key} = {pr!r}: must be [lo, hi] with lo <= hi")
+    st = data.get("start", {})
+    for end in ("pin", "committee") if st else ():
+        given = [k for k in (f"{end}_m", f"{end}_deg") if k in st]
+        if len(given) != 1:
+            problems.append(f"{file}: start.{end}_m / start.{end}_deg: give exactly one of them "
+                            f"(the {end} end as [north_m, east_m] from the origin or [lat, lon])")
     tr = data.get("gates", {}).get("twa_range_deg")
     if tr is not None and not (0 <= tr[0] < tr[1] <= 180):
         problems.append(f"{file}: gates.twa_range_deg = {tr!r}: must be [lo, hi] with "

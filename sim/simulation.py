@@ -326,6 +326,25 @@ class Simulation:
                 out["sail_set"] = np.broadcast_to(np.asarray(controls.sail_set, int), (n,))
         return out
 
+    def trigger(self, type: str, **params: Any) -> None:
+        """Fire a manoeuvre-programme event now, for a live helm: any type of
+        ``sim.manoeuvres.EVENT_FIELDS`` with its parameters (``trigger("tack")``,
+        ``trigger("rudder", rudder_deg=5)`` takes the helm, ``trigger("autopilot", twa_deg=-42)``
+        or ``trigger("heading", heading_deg=40)`` engages the autopilot). It acts on the
+        controller at once (``autopilot_engaged`` and the autopilot target change before the
+        next step) and is not kept in ``events``."""
+        from yachtsim.sim.manoeuvres import EVENT_FIELDS
+
+        if type not in EVENT_FIELDS:
+            raise ValueError(f"event type {type!r}: allowed: " + ", ".join(EVENT_FIELDS))
+        bad = set(params) - EVENT_FIELDS[type]
+        if bad:
+            raise ValueError(f"event {type!r}: unknown parameter(s) {sorted(bad)}")
+        q = self._quick_obs()
+        ev = Event(type=type, t_s=np.full(self.n, self.t_s), params=dict(params))
+        apply_events([ev], self.t_s, self.cs, self.autopilot, q["twa"], self.state.eta[:, 5],
+                     self._sail_index)
+
     def _sail_index(self, name: Any) -> int:
         if isinstance(name, int | np.integer):
             return int(name)
@@ -351,6 +370,11 @@ class Simulation:
         return self.state
 
     _recording = False
+
+    @property
+    def autopilot_engaged(self) -> NDArray:
+        """(n,) bool: the autopilot steers (False: a fixed or prescribed rudder, a zig-zag)."""
+        return self.cs.mode == AP
 
     def record(self, on: bool = True) -> None:
         """Start (or stop) recording ``observe()`` every ``recorder.every`` steps."""

@@ -28,6 +28,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("run", "run"),
     ("view", "view"),
     ("replay", "replay"),
+    ("live", "live"),
 )
 
 
