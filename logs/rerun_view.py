@@ -1,18 +1,18 @@
-"""rerun (.rrd) views of runs, replays and VPP polars, from plain arrays.
+"""rerun (.rrd) views of runs and replays, from plain arrays (entity names in docs/logs.md).
 
-Entity layout (world frame = NED, declared with ``ViewCoordinates.RIGHT_HAND_Z_DOWN``):
+One function builds the layout (`run_blueprint`), one logs samples of a boat (`log_columns`,
+whole runs and live batches alike); `log_run` / `save_run_rrd` do a whole run, `LiveView` a
+running simulation. What is drawn:
 
-* ``world/<boat>``: Transform3D (pose); fixed meshes are children (``world/<boat>/hull``...).
-  A part (mesh with a pivot) is ``world/<boat>/<part>`` (static Transform3D to the pivot) with
-  the mesh and its rotation (about body z, ``parts.<part>``) on ``world/<boat>/<part>/mesh``.
-* ``world/wind/<boat>/true|apparent``: Arrows3D ending at the boat, 0.5 m per knot;
-  ``world/track/<boat>``: LineStrips3D.
-* ``plots/<quantity>/<boat>[/<series>]``: Scalars (speed, heel, leeway, rudder, TWA/AWA, wind,
-  forces).
-* ``geo/<boat>``: GeoPoints over time, ``geo/track/<boat>``: GeoLineStrings.
+* 3-D (``/world``, NED): the boat (`rerun_boat`) followed by the camera, sails trimmed by the
+  state, wind arrows, a 30 s trail, the sea with a grid;
+* tactical (``/tactical``): the top-down coach's view (`rerun_tactical`);
+* map (``/geo``): GeoPoints and the track line, with a true wind arrow;
+* plots (``/plots``): sailing quantities with their sign conventions in the titles, heading
+  unwrapped; forces grouped by axis and unit (one view per group).
 
 Timelines: ``sim_time`` (duration, s) and, when a start epoch is known, ``utc``. Bulk data goes
-through ``send_columns``. `run_blueprint` is stored in the .rrd as its default layout.
+through ``send_columns``. The blueprint is stored in the .rrd as its default layout.
 """
 
 from __future__ import annotations
@@ -20,32 +20,103 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from yachtsim.logs.frames import euler_to_quat, quat_about_z
-from yachtsim.logs.meshes import Mesh, as_mesh
+from yachtsim.logs.frames import ned_to_geodetic
+from yachtsim.logs.meshes import Mesh
+from yachtsim.logs.rerun_boat import log_boat_columns, log_boat_static, log_water
+from yachtsim.logs.rerun_polar import log_polar, polar_arrays, polar_blueprint, save_polar_rrd
+from yachtsim.logs.rerun_tactical import (
+    log_tactical_columns,
+    log_tactical_static,
+    tactical_bounds,
+    tactical_box,
+    true_wind,
+)
 from yachtsim.logs.track import fix_arrays, group_fields, group_time, pose_arrays
 
-ARROW_M_PER_KN = 0.5
-PART_CHILD = "mesh"  # world/<boat>/<part> = pivot offset, world/<boat>/<part>/mesh = rotation
-WIND_ARROW_HEIGHT_M = 6.0
+__all__ = ["LiveView", "close_recording", "has_display", "log_columns", "log_polar", "log_run",
+           "log_static", "open_recording", "polar_arrays", "polar_blueprint", "run_blueprint",
+           "save_polar_rrd", "save_run_rrd", "viewer_attached"]
+
 _BOAT_COLOURS = [(230, 80, 60), (40, 120, 230), (40, 170, 80), (200, 150, 20), (150, 60, 200)]
-# (plot entity, view title, [(series name, state field)])
-PLOTS: tuple[tuple[str, str, tuple[tuple[str, str], ...]], ...] = (
-    ("speed", "Boat speed [kn]", (("speed", "speed_kn"),)),
-    ("heel", "Heel [deg]", (("heel", "heel_deg"),)),
-    ("leeway", "Leeway [deg]", (("leeway", "leeway_deg"),)),
-    ("rudder", "Rudder [deg]", (("rudder", "rudder_deg"),)),
-    ("angles", "TWA / AWA [deg]", (("twa", "twa_deg"), ("awa", "awa_deg"))),
-    ("wind_speed", "TWS / AWS [kn]", (("tws", "tws_kn"), ("aws", "aws_kn"))),
-    ("heading", "Heading [deg]", (("heading", "heading_deg"),)),
+_SERIES_COLOURS = [(255, 110, 70), (90, 170, 255), (130, 220, 120), (240, 200, 60),
+                   (200, 130, 255), (0, 200, 200)]
+# one colour per force source in every force view (one boat)
+SOURCE_COLOURS = {"aero": (255, 150, 30), "hydro": (80, 160, 255), "damping": (210, 200, 90),
+                  "restoring": (120, 220, 120), "total": (240, 240, 240)}
+CHASE_EYE_M = (-25.0, -16.0, -11.0)  # 25 m aft, 16 m to port, 11 m up, turning with the boat
+CHASE_TARGET_M = (0.0, 0.0, -7.0)
+LIVE_WINDOW_S = 60.0
+LIVE_SEA_HALF_M = 1000.0
+
+
+@dataclass(frozen=True)
+class Series:
+    key: str  # entity leaf: plots/<plot>/<boat>/<key>
+    label: str  # legend name (prefixed with the boat's name when there are several)
+    field: str  # track field ("speed_kn", "controls.flat")
+
+
+@dataclass(frozen=True)
+class Plot:
+    entity: str
+    title: str
+    series: tuple[Series, ...]
+
+
+# titles carry the unit and what a positive value means (docs/conventions.md); short enough
+# (<= 30 characters) to show whole in a plot of the default layout
+SAILING_PLOTS: tuple[Plot, ...] = (
+    Plot("speed", "Speed [kn], STW − = astern",
+         (Series("stw", "STW", "speed_kn"), Series("sog", "SOG", "sog_kn"),
+          Series("vmg", "VMG", "vmg_kn"))),
+    Plot("heel", "Heel [deg], + = stbd down", (Series("heel", "heel", "heel_deg"),)),
+    Plot("angles", "TWA, AWA [deg], + = stbd tack",
+         (Series("twa", "TWA", "twa_deg"), Series("awa", "AWA", "awa_deg"))),
+    Plot("rudder", "Rudder [deg], + = bow to stbd",
+         (Series("rudder", "rudder", "rudder_deg"),
+          Series("command", "command", "controls.rudder_cmd_deg"))),
+    Plot("leeway", "Leeway [deg], + = to stbd", (Series("leeway", "leeway", "leeway_deg"),)),
+    Plot("heading", "Heading [deg], unwrapped",
+         (Series("heading", "heading", "heading_deg"), Series("cog", "COG", "cog_deg"))),
+    Plot("wind_speed", "TWS, AWS [kn]", (Series("tws", "TWS", "tws_kn"),
+                                         Series("aws", "AWS", "aws_kn"))),
+    Plot("trim", "Trim [0..1], sheet 1 = in",
+         (Series("flat", "FLAT", "controls.flat"), Series("reef", "REEF", "controls.reef"),
+          Series("sheet", "sheet", "controls.sheet"))),
 )
+UNWRAPPED = ("heading_deg", "cog_deg")
+# in a tab of their own: six plots in the Sailing tab leave each tall enough for its y axis to
+# be labelled every 10 deg
+WIND_TRIM_PLOTS = ("wind_speed", "trim")
+
+# force groups: (group, view title, name suffix, factor to the unit shown)
+FORCE_GROUPS: tuple[tuple[str, str, str, float], ...] = (
+    ("X", "Drive X [N], + = forward", "_X_N", 1.0),
+    ("Y", "Side Y [N], + = to stbd", "_Y_N", 1.0),
+    ("Z", "Vertical Z [N], + = down", "_Z_N", 1.0),
+    ("K", "Roll K [N m], + = stbd down", "_K_Nm", 1.0),
+    ("M", "Pitch M [N m], + = bow up", "_M_Nm", 1.0),
+    ("N", "Yaw N [N m], + = bow to stbd", "_N_Nm", 1.0),
+    ("components", "Force components [N]", "_N", 1.0),
+    ("angles", "Angles [deg]", "_rad", 180.0 / np.pi),
+    ("lengths", "Lengths [m]", "_m", 1.0),
+)
+_AXIS_GROUPS = tuple(g[0] for g in FORCE_GROUPS[:6])
 
 
-def _rgba8(rgba: Sequence[float]) -> list[int]:
-    return [int(round(255 * min(max(float(c), 0.0), 1.0))) for c in rgba]
+def force_group(name: str) -> tuple[str, str, float]:
+    """(group, series label, factor) of a ``forces.<name>`` field: ``aero_X_N`` ->
+    ("X", "aero", 1); ``hydro_rudder_lift_N`` -> ("components", "hydro rudder lift", 1);
+    ``hydro_leeway_rad`` -> ("angles", "hydro leeway", 57.3); else ("other", name, 1)."""
+    for group, _title, suffix, factor in FORCE_GROUPS:
+        if name.endswith(suffix):
+            return group, name[: -len(suffix)].replace("_", " ") or name, factor
+    return "other", name.replace("_", " "), 1.0
 
 
 def has_display() -> bool:
@@ -55,37 +126,91 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def run_blueprint(boats: Sequence[str] = ("boat",)) -> Any:
-    """Default layout: 3-D view tracking the first boat + map on the left, plots on the right."""
+def _time_axis(time_range_s: tuple[float, float] | None, live_window_s: float) -> Any:
+    """The plots' x axis: the whole run when its range is known, else (live) the last
+    ``live_window_s`` before the time cursor."""
+    import rerun.blueprint as rrb
+
+    if time_range_s is None:
+        rng = rrb.TimeRange(start=rrb.TimeRangeBoundary.cursor_relative(seconds=-live_window_s),
+                            end=rrb.TimeRangeBoundary.cursor_relative(seconds=2.0))
+    else:
+        t0, t1 = (float(x) for x in time_range_s)
+        rng = rrb.TimeRange(start=rrb.TimeRangeBoundary.absolute(seconds=t0),
+                            end=rrb.TimeRangeBoundary.absolute(seconds=max(t1, t0 + 1.0)))
+    return rrb.TimeAxis(view_range=rng, link="Independent")
+
+
+def force_views(force_names: Sequence[str] | None) -> list[tuple[str, str]]:
+    """(group, title) of the force views: the six body axes, plus each other group present."""
+    present = {force_group(n)[0] for n in (force_names or ())}
+    out = [(g, t) for g, t, _s, _f in FORCE_GROUPS if g in _AXIS_GROUPS or g in present]
+    if "other" in present:
+        out.append(("other", "Other force-model values"))
+    return out
+
+
+def run_blueprint(boats: Sequence[str] = ("boat",), *,
+                  time_range_s: tuple[float, float] | None = None,
+                  force_names: Sequence[str] | None = None,
+                  live_window_s: float = LIVE_WINDOW_S,
+                  tactical_box_m: tuple[float, float, float, float] | None = None) -> Any:
+    """The default layout of a run or a live view.
+
+    Left: the 3-D view chasing the first boat (origin ``/world/follow/<boat>/chase``: an eye
+    25 m aft, 16 m to port and 11 m above it that turns with its heading), over the tactical
+    view and the map. Right, in tabs: the sailing plots (speed, heel, TWA/AWA, rudder, leeway,
+    heading), wind speeds and sail trim, the forces and moments on the six body axes (one view
+    each: N or N m), and the force model's other values by unit. Time
+    series show ``time_range_s`` (the whole run) or, live, the last minute;
+    the tactical view shows ``tactical_box_m`` (n0, n1, e0, e1) when given, else fits its data.
+    """
     import rerun.blueprint as rrb
 
     first = boats[0] if boats else "boat"
-    plots = [rrb.TimeSeriesView(name=title, origin=f"/plots/{ent}") for ent, title, _ in PLOTS]
-    plots.append(rrb.TimeSeriesView(name="Forces", origin="/plots/forces"))
+    several = len(boats) > 1
+    axis = _time_axis(time_range_s, live_window_s)
+
+    def ts(name: str, origin: str, n_series: int) -> Any:
+        legend = rrb.PlotLegend(corner="LeftTop", visible=several or n_series > 1)
+        return rrb.TimeSeriesView(name=name, origin=origin, axis_x=axis, plot_legend=legend)
+
+    sailing = [ts(p.title, f"/plots/{p.entity}", len(p.series)) for p in SAILING_PLOTS
+               if p.entity not in WIND_TRIM_PLOTS]
+    wind_trim = [ts(p.title, f"/plots/{p.entity}", len(p.series)) for p in SAILING_PLOTS
+                 if p.entity in WIND_TRIM_PLOTS]
+    fviews = force_views(force_names)
+    forces = [ts(title, f"/plots/forces/{g}", 2) for g, title in fviews if g in _AXIS_GROUPS]
+    details = [ts(title, f"/plots/forces/{g}", 2) for g, title in fviews
+               if g not in _AXIS_GROUPS]
+    tabs = [rrb.Grid(*sailing, grid_columns=2, name="Sailing"),
+            rrb.Vertical(*wind_trim, name="Wind, trim"),
+            rrb.Grid(*forces, grid_columns=2, name="Forces")]
+    if details:
+        tabs.append(rrb.Grid(*details, grid_columns=2, name="Force details"))
+    view3d = rrb.Spatial3DView(
+        name=f"3-D: chasing {first} from its port quarter",
+        origin=f"/world/follow/{first}/chase",
+        contents=["/world/**"], line_grid=rrb.LineGrid3D(visible=False),
+        background=[18, 24, 32, 255],
+        eye_controls=rrb.EyeControls3D(kind="Orbital", position=list(CHASE_EYE_M),
+                                       look_target=list(CHASE_TARGET_M),
+                                       eye_up=[0.0, 0.0, -1.0]))
+    kw = {}
+    if tactical_box_m is not None:
+        xr, yr = tactical_bounds(tactical_box_m)
+        kw["visual_bounds"] = rrb.VisualBounds2D(x_range=xr, y_range=yr)
+    tactical = rrb.Spatial2DView(name="Tactical: north up, metres", origin="/tactical",
+                                 background=[18, 24, 32, 255], **kw)
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Vertical(
-                rrb.Spatial3DView(name="3D", origin="/world", eye_controls=rrb.EyeControls3D(
-                    tracking_entity=f"/world/{first}", position=[-22.0, -16.0, -11.0],
-                    look_target=[0.0, 0.0, -4.0], eye_up=[0.0, 0.0, -1.0])),
-                rrb.MapView(name="Map", origin="/geo", zoom=14.0),
-                row_shares=[3, 2]),
-            rrb.Grid(*plots, grid_columns=2),
+            rrb.Vertical(view3d,
+                         rrb.Horizontal(tactical, rrb.MapView(name="Map", origin="/geo",
+                                                              zoom=15.0)),
+                         row_shares=[3, 2]),
+            rrb.Tabs(*tabs, active_tab=0),
             column_shares=[3, 2]),
-        rrb.TimePanel(timeline="sim_time", play_state="paused"),
-        collapse_panels=True)
-
-
-def polar_blueprint() -> Any:
-    import rerun.blueprint as rrb
-
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial2DView(name="Polar diagram (speed [kn])", origin="/polar/diagram"),
-            rrb.Vertical(
-                rrb.TimeSeriesView(name="Speed [kn] vs TWA [deg]", origin="/polar/speed_vs_twa"),
-                rrb.Spatial2DView(name="Crossover: best sail (x TWA deg, y TWS kn)",
-                                  origin="/polar/crossover"))),
+        rrb.TimePanel(timeline="sim_time", play_state="paused", state="collapsed"),
         collapse_panels=True)
 
 
@@ -174,33 +299,46 @@ def _boat_colour(i: int) -> list[int]:
     return list(_BOAT_COLOURS[i % len(_BOAT_COLOURS)]) + [255]
 
 
+def _series_colour(boat_index: int, k: int, several: bool) -> list[int]:
+    if not several:
+        return list(_SERIES_COLOURS[k % len(_SERIES_COLOURS)]) + [255]
+    c = _BOAT_COLOURS[boat_index % len(_BOAT_COLOURS)]
+    return [min(255, int(x + (255 - x) * 0.45 * k)) for x in c] + [255]
+
+
+def _name(label: str, boat: str, several: bool) -> str:
+    return f"{boat} {label}" if several else label
+
+
 def log_static(rec: Any, boat: str, meshes: Sequence[Mesh | Sequence] | None,
-               colour_index: int = 0, force_names: Sequence[str] = ()) -> None:
-    """Meshes and series styles of one boat (static)."""
+               colour_index: int = 0, force_names: Sequence[str] = (), *,
+               several: bool = False) -> None:
+    """Meshes and series styles of one boat (static). ``several``: more than one boat is
+    shown, so series names carry the boat's name and colours tell the boats apart."""
+    log_boat_static(rec, boat, meshes, _boat_colour(colour_index))
+    log_series_styles(rec, boat, colour_index, force_names, several=several)
+
+
+def log_series_styles(rec: Any, boat: str, colour_index: int = 0,
+                      force_names: Sequence[str] = (), *, several: bool = False) -> None:
+    """Names, colours and widths of one boat's plot series (static)."""
     import rerun as rr
 
-    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_DOWN, static=True)
-    col = _boat_colour(colour_index)
-    for m in (as_mesh(x) for x in (meshes or [])):
-        ent = f"world/{boat}/{m.name}"
-        v = m.vertices
-        if m.pivot is not None:  # pivot offset (static) on the part, its rotation on a child
-            rec.log(ent, rr.Transform3D(translation=m.pivot), static=True)
-            v = m.vertices - np.asarray(m.pivot)
-            ent = f"{ent}/{PART_CHILD}"
-        rec.log(ent, rr.Mesh3D(vertex_positions=v.astype(np.float32),
-                               triangle_indices=m.triangles.astype(np.uint32),
-                               albedo_factor=_rgba8(m.rgba)), static=True)
-    rec.log(f"world/{boat}/axes", rr.TransformAxes3D(2.0), static=True)
-    for ent, _title, series in PLOTS:
-        for name, _f in series:
-            path = f"plots/{ent}/{boat}" + (f"/{name}" if len(series) > 1 else "")
-            shade = col if name in ("speed", "heel", "leeway", "rudder", "twa", "tws", "heading") \
-                else [min(255, c + 90) for c in col[:3]] + [255]
-            rec.log(path, rr.SeriesLines(colors=[shade], names=[f"{boat} {name}"]), static=True)
+    for p in SAILING_PLOTS:
+        for k, s in enumerate(p.series):
+            rec.log(f"plots/{p.entity}/{boat}/{s.key}", rr.SeriesLines(
+                colors=[_series_colour(colour_index, k, several)],
+                names=[_name(s.label, boat, several)]), static=True)
+    groups: dict[str, int] = {}
     for name in force_names:
-        rec.log(f"plots/forces/{boat}/{name}", rr.SeriesLines(names=[f"{boat} {name}"]),
-                static=True)
+        g, label, _f = force_group(name)
+        k = groups[g] = groups.get(g, -1) + 1
+        width = 2.5 if label == "total" else 1.5
+        colour = _series_colour(colour_index, k, several)
+        if not several and label in SOURCE_COLOURS:
+            colour = [*SOURCE_COLOURS[label], 255]
+        rec.log(f"plots/forces/{g}/{boat}/{name}", rr.SeriesLines(
+            colors=[colour], widths=[width], names=[_name(label, boat, several)]), static=True)
 
 
 def _times(rr: Any, t: np.ndarray, start_epoch_ns: int | None) -> list[Any]:
@@ -211,134 +349,188 @@ def _times(rr: Any, t: np.ndarray, start_epoch_ns: int | None) -> list[Any]:
     return idx
 
 
+def _unwrap_deg(y: np.ndarray, last: float | None, near: float | None = None) -> np.ndarray:
+    """Unwrapped angle (deg): continuing from ``last``, else starting in [0, 360) or, with
+    ``near``, on the turn nearest to it."""
+    y = np.asarray(y, float)
+    ok = np.isfinite(y)
+    out = np.full_like(y, np.nan)
+    if not ok.any():
+        return out
+    v = y[ok]
+    if last is not None and np.isfinite(last):
+        u = np.unwrap(np.r_[last, v], period=360.0)[1:]
+    else:
+        u = np.unwrap(np.mod(v, 360.0), period=360.0)
+        if near is not None and np.isfinite(near):
+            u = u + 360.0 * np.round((near - u[0]) / 360.0)
+    out[ok] = u
+    return out
+
+
 def log_columns(rec: Any, boat: str, track: Mapping[str, Any], *,
                 origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
                 meshes: Sequence[Mesh | Sequence] | None = None,
-                start_epoch_ns: int | None = None) -> None:
-    """The time-varying part of one boat's track (pose, parts, wind, plots, map) as columns."""
+                start_epoch_ns: int | None = None, sail_sets: Sequence[str] = (),
+                colour_index: int = 0, carry: dict[str, Any] | None = None) -> None:
+    """The time-varying part of one boat's track (docs/logs.md) as columns: pose, follow
+    frame, parts and sails, wind arrows, trail, tactical marker, plots, forces, map points.
+
+    Whole runs and live batches alike; ``carry`` (one dict per boat, kept by the caller)
+    continues the unwrapped heading and the trail from one batch to the next.
+    """
     import rerun as rr
 
+    def times(t: np.ndarray) -> list[Any]:
+        return _times(rr, t, start_epoch_ns)
+
     track = {k: np.asarray(v) for k, v in track.items()}
-    pose = pose_arrays(track, origin)
-    heading = None
+    carry = {} if carry is None else carry
+    pose = log_boat_columns(rec, boat, track, times, origin=origin, meshes=meshes,
+                            sail_sets=sail_sets, carry=carry)
     if pose is not None:
-        t, n, e, d, roll, pitch, yaw = pose
-        if len(t):
-            q = euler_to_quat(roll, pitch, yaw)
-            rec.send_columns(f"world/{boat}", indexes=_times(rr, t, start_epoch_ns),
-                             columns=rr.Transform3D.columns(
-                                 translation=np.stack([n, e, d], -1), quaternion=q))
-            heading = (t, n, e, yaw)
-    # parts: sails, rudder...
-    parts = group_fields(track, "parts")
-    pivots = {m.name: m.pivot for m in (as_mesh(x) for x in (meshes or []))
-              if m.pivot is not None}
-    if parts:
-        tp = group_time(track, "parts")
-        for name, ang in parts.items():
-            ang = np.asarray(ang, float)
-            ok = np.isfinite(ang)
-            if not ok.any():
+        log_tactical_columns(rec, boat, pose, times, _boat_colour(colour_index))
+    for p in SAILING_PLOTS:
+        for s in p.series:
+            if s.field not in track:
                 continue
-            ent = f"world/{boat}/{name}/{PART_CHILD}" if name in pivots else f"world/{boat}/{name}"
-            rec.send_columns(ent, indexes=_times(rr, tp[ok], start_epoch_ns),
-                             columns=rr.Transform3D.columns(quaternion=quat_about_z(ang[ok])))
-    # state plots
-    ts = group_time(track, None) if "t_s" in track else None
-    if ts is not None:
-        for ent, _title, series in PLOTS:
-            for name, field in series:
-                if field not in track:
-                    continue
-                y = np.asarray(track[field], float)
-                path = f"plots/{ent}/{boat}" + (f"/{name}" if len(series) > 1 else "")
-                rec.send_columns(path, indexes=_times(rr, ts, start_epoch_ns),
-                                 columns=rr.Scalars.columns(scalars=y))
-        _log_wind(rec, boat, track, ts, heading, start_epoch_ns)
+            group = s.field.split(".", 1)[0] if "." in s.field else None
+            t = group_time(track, group)
+            y = np.asarray(track[s.field], float)
+            if s.field in UNWRAPPED:  # COG starts on the heading's turn
+                near = None if s.field == "heading_deg" else carry.get("heading_deg_first")
+                y = _unwrap_deg(y, carry.get(s.field), near)
+                fin = y[np.isfinite(y)]
+                if fin.size:
+                    carry[s.field] = float(fin[-1])
+                    if s.field == "heading_deg":
+                        carry.setdefault("heading_deg_first", float(fin[0]))
+            rec.send_columns(f"plots/{p.entity}/{boat}/{s.key}", indexes=times(t),
+                             columns=rr.Scalars.columns(scalars=y))
     forces = group_fields(track, "forces")
     if forces:
         tf = group_time(track, "forces")
         for name, y in forces.items():
-            rec.send_columns(f"plots/forces/{boat}/{name}", indexes=_times(rr, tf, start_epoch_ns),
-                             columns=rr.Scalars.columns(scalars=np.asarray(y, float)))
+            g, _label, factor = force_group(name)
+            rec.send_columns(f"plots/forces/{g}/{boat}/{name}", indexes=times(tf),
+                             columns=rr.Scalars.columns(scalars=factor * np.asarray(y, float)))
     fix = fix_arrays(track, origin)
     if fix is not None and len(fix[0]):
         tfix, lat, lon, _alt = fix
-        rec.send_columns(f"geo/{boat}", indexes=_times(rr, tfix, start_epoch_ns),
+        rec.send_columns(f"geo/{boat}", indexes=times(tfix),
                          columns=rr.GeoPoints.columns(positions=np.stack([lat, lon], -1)))
-
-
-def _log_wind(rec: Any, boat: str, track: Mapping[str, np.ndarray], ts: np.ndarray,
-              heading: tuple[np.ndarray, ...] | None, start_epoch_ns: int | None) -> None:
-    """True/apparent wind arrows ending above the boat (direction = where the wind blows)."""
-    import rerun as rr
-
-    if heading is None or len(ts) == 0:
-        return
-    th, n, e, yaw = heading
-    if len(th) != len(ts) or not np.allclose(th, ts):
-        n, e, yaw = (np.interp(ts, th, a) for a in (n, e, np.unwrap(yaw)))
-    psi = np.radians(track["heading_deg"]) if "heading_deg" in track else yaw
-    for kind, ang_f, spd_f, colour in (("true", "twa_deg", "tws_kn", [80, 160, 255]),
-                                       ("apparent", "awa_deg", "aws_kn", [255, 140, 0])):
-        if ang_f not in track or spd_f not in track:
-            continue
-        frm = psi + np.radians(np.asarray(track[ang_f], float))  # direction the wind comes from
-        spd = np.asarray(track[spd_f], float) * ARROW_M_PER_KN
-        vec = np.stack([-spd * np.cos(frm), -spd * np.sin(frm), np.zeros_like(spd)], -1)
-        tip = np.stack([n, e, np.full_like(n, -WIND_ARROW_HEIGHT_M)], -1)
-        rec.log(f"world/wind/{boat}/{kind}", rr.Arrows3D.from_fields(colors=[colour]),
-                static=True)
-        rec.send_columns(f"world/wind/{boat}/{kind}", indexes=_times(rr, ts, start_epoch_ns),
-                         columns=rr.Arrows3D.columns(origins=tip - vec, vectors=vec))
 
 
 def log_track_line(rec: Any, boat: str, track: Mapping[str, Any], *,
                    origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
                    colour_index: int = 0) -> None:
-    """The whole track as a static line (3-D, at the waterline) and a map line string."""
+    """The whole track as a line on the map (the tactical view draws its own)."""
     import rerun as rr
 
     track = {k: np.asarray(v) for k, v in track.items()}
-    col = _boat_colour(colour_index)
-    pose = pose_arrays(track, origin)
-    if pose is not None and len(pose[0]) > 1:
-        _t, n, e = pose[:3]
-        pts = np.stack([n, e, np.zeros_like(n)], -1).astype(np.float32)
-        rec.log(f"world/track/{boat}", rr.LineStrips3D([pts], radii=0.1, colors=[col]),
-                static=True)
     fix = fix_arrays(track, origin)
     if fix is not None and len(fix[0]) > 1:
         rec.log(f"geo/track/{boat}", rr.GeoLineStrings(lat_lon=[np.stack([fix[1], fix[2]], -1)],
                                                        radii=rr.Radius.ui_points(2.0),
-                                                       colors=[col]), static=True)
+                                                       colors=[_boat_colour(colour_index)]),
+                static=True)
+    rec.log(f"geo/{boat}", rr.GeoPoints.from_fields(colors=[_boat_colour(colour_index)],
+                                                    radii=rr.Radius.ui_points(6.0)), static=True)
+
+
+def log_surroundings(rec: Any, tracks: Mapping[str, Mapping[str, Any]], *,
+                     origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                     course: Mapping[str, Any] | None = None) -> None:
+    """What does not move and depends on all the tracks: the sea and its grid under the
+    area, the tactical view's grid, wind, ladder, tracks and course, the map's wind arrow."""
+    import rerun as rr
+
+    tracks = {b: {k: np.asarray(v) for k, v in tr.items()} for b, tr in tracks.items()}
+    box = log_tactical_static(rec, tracks, origin=origin, course=course,
+                              colours=[_boat_colour(i) for i in range(len(tracks))],
+                              boat_labels=len(tracks) > 1)
+    if box is None:
+        return
+    n0, n1, e0, e1 = box
+    pad = 150.0
+    log_water(rec, (n0 - pad, n1 + pad), (e0 - pad, e1 + pad))
+    wind = true_wind(tracks)
+    if wind is not None:  # an arrow on the map at the upwind-left corner, blowing downwind
+        a = np.radians(wind[0])
+        size = max(n1 - n0, e1 - e0)
+        tail_n, tail_e = n1 - 0.05 * size, e0 + 0.08 * size
+        tip = (tail_n - 0.2 * size * np.cos(a), tail_e - 0.2 * size * np.sin(a))
+        side = 0.05 * size
+        head = [(tip[0] + side * np.cos(a + s), tip[1] + side * np.sin(a + s))
+                for s in (0.45, -0.45)]
+        pts = np.array([(tail_n, tail_e), tip, head[0], tip, head[1]])
+        lat, lon, _ = ned_to_geodetic(pts[:, 0], pts[:, 1], np.zeros(len(pts)), *origin)
+        rec.log("geo/wind", rr.GeoLineStrings(lat_lon=[np.stack([lat, lon], -1)],
+                                              radii=rr.Radius.ui_points(2.5),
+                                              colors=[[80, 160, 255, 255]]), static=True)
+
+
+def _time_range(tracks: Mapping[str, Mapping[str, Any]]) -> tuple[float, float] | None:
+    ts = [np.asarray(tr["t_s"], float) for tr in tracks.values() if "t_s" in tr
+          and len(tr["t_s"])]
+    ts += [p[0] for p in (pose_arrays(tr) for tr in tracks.values()) if p is not None
+           and len(p[0])]
+    if not ts:
+        return None
+    return float(min(t.min() for t in ts)), float(max(t.max() for t in ts))
 
 
 def log_run(rec: Any, tracks: Mapping[str, Mapping[str, Any]], *,
             meshes: Mapping[str, Sequence[Mesh | Sequence]] | None = None,
             origin_lat_deg: float = 0.0, origin_lon_deg: float = 0.0, origin_alt_m: float = 0.0,
-            start_epoch_ns: int | None = None) -> None:
-    """Log whole runs ``{boat: track dict}`` (docs/logs.md) into a recording."""
+            start_epoch_ns: int | None = None, sail_sets: Sequence[str] = (),
+            course: Mapping[str, Any] | None = None) -> None:
+    """Log whole runs ``{boat: track dict}`` (docs/logs.md) into a recording.
+
+    ``sail_sets``: the names the ``controls.sail_set`` index refers to (``main+jib``...);
+    ``course``: optional ``{"marks": {name: (north_m, east_m)}, "start_line": ((n, e), (n, e)),
+    "layline_twa_deg": beat angle}`` for the tactical view.
+    """
     origin = (float(origin_lat_deg), float(origin_lon_deg), float(origin_alt_m))
+    several = len(tracks) > 1
     for i, (boat, track) in enumerate(tracks.items()):
         ms = (meshes or {}).get(boat)
-        log_static(rec, boat, ms, i, force_names=list(group_fields(track, "forces")))
-        log_columns(rec, boat, track, origin=origin, meshes=ms, start_epoch_ns=start_epoch_ns)
+        log_static(rec, boat, ms, i, force_names=list(group_fields(track, "forces")),
+                   several=several)
+        log_columns(rec, boat, track, origin=origin, meshes=ms, start_epoch_ns=start_epoch_ns,
+                    sail_sets=sail_sets, colour_index=i)
         log_track_line(rec, boat, track, origin=origin, colour_index=i)
+    log_surroundings(rec, tracks, origin=origin, course=course)
 
 
 def save_run_rrd(path: str | os.PathLike[str], tracks: Mapping[str, Mapping[str, Any]], *,
                  meshes: Mapping[str, Sequence[Mesh | Sequence]] | None = None,
                  origin_lat_deg: float = 0.0, origin_lon_deg: float = 0.0,
-                 start_epoch_ns: int | None = None, recording_id: str = "yachtsim-run") -> Path:
+                 start_epoch_ns: int | None = None, recording_id: str = "yachtsim-run",
+                 sail_sets: Sequence[str] = (), course: Mapping[str, Any] | None = None) -> Path:
     """Write an .rrd of whole runs with the default blueprint; returns the path."""
-    rec = open_recording(path, blueprint=run_blueprint(list(tracks)), recording_id=recording_id)
+    origin = (float(origin_lat_deg), float(origin_lon_deg), 0.0)
+    rec = open_recording(path, blueprint=run_blueprint_for(tracks, origin=origin, course=course),
+                         recording_id=recording_id)
     try:
         log_run(rec, tracks, meshes=meshes, origin_lat_deg=origin_lat_deg,
-                origin_lon_deg=origin_lon_deg, start_epoch_ns=start_epoch_ns)
+                origin_lon_deg=origin_lon_deg, start_epoch_ns=start_epoch_ns,
+                sail_sets=sail_sets, course=course)
     finally:
         close_recording(rec)
     return Path(path)
+
+
+def run_blueprint_for(tracks: Mapping[str, Mapping[str, Any]], *,
+                      origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                      course: Mapping[str, Any] | None = None) -> Any:
+    """`run_blueprint` for whole runs: their boats, time range, force names and area."""
+    names: list[str] = []
+    for tr in tracks.values():
+        names += [n for n in group_fields(tr, "forces") if n not in names]
+    tracks = {b: {k: np.asarray(v) for k, v in tr.items()} for b, tr in tracks.items()}
+    return run_blueprint(list(tracks), time_range_s=_time_range(tracks), force_names=names,
+                         tactical_box_m=tactical_box(tracks, origin=origin, course=course))
 
 
 class LiveView:
@@ -358,10 +550,16 @@ class LiveView:
                  path: str | os.PathLike[str] | None = None, spawn: bool = True,
                  origin_lat_deg: float = 0.0, origin_lon_deg: float = 0.0,
                  every_n: int = 2, batch: int = 25, start_epoch_ns: int | None = None,
-                 threaded: bool = True, interval_s: float = 0.25) -> None:
+                 threaded: bool = True, interval_s: float = 0.25,
+                 sail_sets: Sequence[str] = (), course: Mapping[str, Any] | None = None) -> None:
         import threading
 
         self.rec = open_recording(path, spawn=spawn, blueprint=run_blueprint(list(boats)))
+        self.sail_sets = tuple(sail_sets)
+        self.course = course
+        self._several = len(boats) > 1
+        self._carry: dict[str, dict[str, Any]] = {}
+        self._styled: dict[str, list[str]] = {}  # force names whose series styles are logged
         self.origin = (float(origin_lat_deg), float(origin_lon_deg), 0.0)
         self.meshes = dict(meshes or {})
         self.every_n = max(1, int(every_n))
@@ -376,6 +574,8 @@ class LiveView:
         self._closed = False
         for b in boats:
             self._add_boat(b)
+        half = LIVE_SEA_HALF_M  # a sea around the start until the run's own area is known
+        log_water(self.rec, (-half, half), (-half, half))
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if threaded:
@@ -389,18 +589,30 @@ class LiveView:
         return viewer_attached(self.rec)
 
     def _add_boat(self, boat: str) -> None:
-        if boat not in self._boats:
-            with self._lock:
-                self._boats[boat] = len(self._boats)
-                self._calls[boat] = 0
-                self._buf[boat] = []
-                self._all[boat] = []
-            log_static(self.rec, boat, self.meshes.get(boat), self._boats[boat])
+        """A boat's statics. A boat without meshes of its own is drawn with the first boat's;
+        the second boat to come makes every series name carry its boat's name."""
+        if boat in self._boats:
+            return
+        with self._lock:
+            self._boats[boat] = len(self._boats)
+            self._calls[boat] = 0
+            self._buf[boat] = []
+            self._all[boat] = []
+            self._carry[boat] = {}
+        if boat not in self.meshes and self.meshes:
+            self.meshes[boat] = next(iter(self.meshes.values()))
+        again = [] if self._several or len(self._boats) < 2 else list(self._boats)
+        self._several = self._several or len(self._boats) > 1
+        for b in again or [boat]:
+            log_static(self.rec, b, self.meshes.get(b), self._boats[b],
+                       self._styled.get(b, ()), several=self._several)
 
     def log_step(self, boat: str, t_s: float, state: Mapping[str, float], *,
                  pose: Sequence[float] | None = None, forces: Mapping[str, float] | None = None,
-                 parts: Mapping[str, float] | None = None) -> None:
-        """One step (decimated by ``every_n``); ``pose`` = (n, e, d, roll, pitch, yaw)."""
+                 parts: Mapping[str, float] | None = None,
+                 controls: Mapping[str, float] | None = None) -> None:
+        """One step (decimated by ``every_n``); ``pose`` = (n, e, d, roll, pitch, yaw);
+        ``controls`` (flat, reef, sheet, sail_set...) trim the sails."""
         if self._closed:
             return
         if boat not in self._boats:
@@ -414,7 +626,7 @@ class LiveView:
         if pose is not None:
             row.update(zip(("pose.north_m", "pose.east_m", "pose.down_m", "pose.roll_rad",
                             "pose.pitch_rad", "pose.yaw_rad"), pose, strict=True))
-        for pre, d in (("forces.", forces), ("parts.", parts)):
+        for pre, d in (("forces.", forces), ("parts.", parts), ("controls.", controls)):
             if d:
                 row.update((pre + k, v) for k, v in d.items())
         with self._lock:
@@ -442,28 +654,44 @@ class LiveView:
                 self._all[boat].extend(rows)
             if not rows:
                 return
+            forces = sorted({k[7:] for r in rows for k in r if k.startswith("forces.")})
+            if forces and forces != self._styled.get(boat):
+                self._styled[boat] = forces
+                try:
+                    log_series_styles(self.rec, boat, self._boats[boat], forces,
+                                      several=self._several)
+                except Exception:
+                    pass
             try:
                 log_columns(self.rec, boat, self._rows_to_track(rows), origin=self.origin,
-                            meshes=self.meshes.get(boat), start_epoch_ns=self.start_epoch_ns)
+                            meshes=self.meshes.get(boat), start_epoch_ns=self.start_epoch_ns,
+                            sail_sets=self.sail_sets, colour_index=self._boats[boat],
+                            carry=self._carry[boat])
             except Exception:  # a viewer problem must never stop the simulation
                 pass
 
     def close(self, timeout_s: float = 2.0) -> None:
-        """Send the rest and the whole track line; bounded wait for a viewer. Idempotent."""
+        """Send the rest, then the whole track line, the sea and the tactical view's grid;
+        bounded wait for a viewer. Idempotent."""
         if self._closed:
             return
         self._closed = True
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=timeout_s)
+        tracks = {}
         for boat in list(self._boats):
             self._send(boat)
             if len(self._all[boat]) > 1:
-                try:
-                    log_track_line(self.rec, boat, self._rows_to_track(self._all[boat]),
-                                   origin=self.origin, colour_index=self._boats[boat])
-                except Exception:
-                    pass
+                tracks[boat] = self._rows_to_track(self._all[boat])
+        try:
+            for boat, tr in tracks.items():
+                log_track_line(self.rec, boat, tr, origin=self.origin,
+                               colour_index=self._boats[boat])
+            if tracks:
+                log_surroundings(self.rec, tracks, origin=self.origin, course=self.course)
+        except Exception:  # never let the view fail the run
+            pass
         close_recording(self.rec, timeout_s=timeout_s)
 
     def __enter__(self) -> LiveView:
@@ -471,105 +699,3 @@ class LiveView:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-# ---------------------------------------------------------------------------- polars
-def _polar_arrays(polar: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
-    def arr(key: str, value: Any) -> np.ndarray:
-        try:
-            return np.asarray(value, float)
-        except (TypeError, ValueError):
-            shown = repr(value)
-            shown = shown if len(shown) <= 40 else shown[:37] + "..."
-            raise ValueError(f"{key} = {shown}: must be numbers") from None
-
-    tws = arr("tws_kn", polar["tws_kn"]).reshape(-1)
-    twa = arr("twa_deg", polar["twa_deg"]).reshape(-1)
-    try:
-        rows = [list(r) for r in polar["speed_kn"]]
-    except TypeError:
-        raise ValueError("speed_kn: must be a list of rows (one per TWS) of speeds") from None
-    spd = arr("speed_kn", [[np.nan if v is None else v for v in row] for row in rows])
-    sails = polar.get("sail")
-    if spd.shape == (len(twa), len(tws)) and len(twa) != len(tws):
-        spd = spd.T
-        sails = None if sails is None else [list(r) for r in zip(*sails, strict=True)]
-    if spd.shape != (len(tws), len(twa)):
-        raise ValueError(f"polar speed_kn has shape {spd.shape}; expected "
-                         f"(len(tws_kn), len(twa_deg)) = ({len(tws)}, {len(twa)})")
-    return tws, twa, spd, sails or []
-
-
-def log_polar(rec: Any, polar: Mapping[str, Any]) -> None:
-    """A VPP polar: diagram, speed vs TWA per TWS, and the crossover chart (best sail per cell).
-
-    ``polar = {"tws_kn": [..], "twa_deg": [..], "speed_kn": [[per TWA] per TWS], "sail": [[..]]}``
-    (None/NaN speeds are skipped; a (TWA, TWS)-shaped table is transposed). The speed-vs-TWA
-    plot uses a ``twa_deg`` sequence timeline (TWA rounded to whole degrees).
-    """
-    import rerun as rr
-
-    tws, twa, spd, sails = _polar_arrays(polar)
-    cmap = [(230, 80, 60), (40, 120, 230), (40, 170, 80), (200, 150, 20), (150, 60, 200),
-            (0, 170, 170), (120, 120, 120), (230, 120, 200)]
-    rec.log("polar", rr.ViewCoordinates.RIGHT_HAND_Y_DOWN, static=True)
-    for i, w in enumerate(tws):
-        ok = np.isfinite(spd[i])
-        a = np.radians(twa[ok])
-        s = spd[i][ok]
-        name = f"tws_{w:g}kn"
-        col = list(cmap[i % len(cmap)]) + [255]
-        pts = np.stack([s * np.sin(a), -s * np.cos(a)], -1)  # wind from the top of the view
-        rec.log(f"polar/diagram/{name}", rr.LineStrips2D([pts], colors=[col],
-                                                         labels=[f"TWS {w:g} kn"]), static=True)
-        rec.log(f"polar/speed_vs_twa/{name}", rr.SeriesLines(colors=[col],
-                                                             names=[f"TWS {w:g} kn"]), static=True)
-        if ok.any():
-            rec.send_columns(f"polar/speed_vs_twa/{name}",
-                             indexes=[rr.TimeColumn("twa_deg",
-                                                    sequence=np.round(twa[ok]).astype(np.int64))],
-                             columns=rr.Scalars.columns(scalars=s))
-    if sails:
-        names = sorted({str(x) for row in sails for x in row if x not in (None, "")})
-        ids = {n: k + 1 for k, n in enumerate(names)}
-        rec.log("polar/crossover", rr.AnnotationContext(
-            [(ids[n], n, cmap[(ids[n] - 1) % len(cmap)]) for n in names]), static=True)
-        xs, ys, cls, labels = [], [], [], []
-        dtwa = float(np.min(np.diff(twa))) if len(twa) > 1 else 10.0
-        dtws = float(np.min(np.diff(tws))) if len(tws) > 1 else 2.0
-        sy = dtwa / dtws  # square cells: TWS scaled to the TWA step
-        for i, w in enumerate(tws):
-            for j, a in enumerate(twa):
-                sname = sails[i][j] if j < len(sails[i]) else None
-                if sname in (None, "") or not np.isfinite(spd[i, j]):
-                    continue
-                xs.append(a)
-                ys.append(-w * sy)
-                cls.append(ids[str(sname)])
-                labels.append(f"{sname} {spd[i, j]:.2f} kn")
-        if xs:
-            rec.log("polar/crossover/cells", rr.Points2D(
-                np.stack([xs, ys], -1), radii=0.48 * dtwa, class_ids=cls, labels=labels,
-                show_labels=False), static=True)
-            rec.log("polar/crossover/tws_axis", rr.Points2D(
-                [[float(twa[0]) - dtwa, -w * sy] for w in tws], labels=[f"{w:g} kn" for w in tws],
-                radii=0.1), static=True)
-            rec.log("polar/crossover/legend", rr.Points2D(
-                [[float(twa[-1]) + 2.5 * dtwa, -(float(tws[-1]) * sy) + k * 1.2 * dtwa]
-                 for k in range(len(names))], radii=0.48 * dtwa,
-                class_ids=[ids[n] for n in names], labels=names, show_labels=True), static=True)
-            rec.log("polar/crossover/twa_axis", rr.Points2D(
-                [[a, -float(tws[0]) * sy + dtwa] for a in twa], labels=[f"{a:g}°" for a in twa],
-                radii=0.1), static=True)
-
-
-def save_polar_rrd(path: str | os.PathLike[str], polar: Mapping[str, Any],
-                   recording_id: str = "yachtsim-polar") -> Path:
-    """Write a polar .rrd (with its blueprint); returns the path."""
-    rec = open_recording(path, application_id="yachtsim_polar", recording_id=recording_id,
-                         blueprint=polar_blueprint())
-    try:
-        log_polar(rec, polar)
-    finally:
-        close_recording(rec)
-    return Path(path)

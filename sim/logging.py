@@ -30,12 +30,13 @@ CONTROL_KEYS = ("rudder_deg", "rudder_cmd_deg", "tab_deg", "flat", "reef", "crew
 
 
 def boat_meshes(setup) -> list[Any]:
-    """Meshes of the simulated boat in body axes (origin at the CG): hull, keel, bulb and
-    rudder from :func:`forces.lines.hull_mesh` (the offsets file, or the parametric hull of
-    the main dimensions), the rudder pivoting about its stock, and the main and headsail as
-    triangles from the rig measurements, pivoting about the mast and the stem."""
+    """Meshes of the simulated boat in body axes (origin at the CG): hull (topsides, bottom
+    below the waterline, deck), keel, bulb and rudder from :func:`forces.lines.hull_mesh`
+    (the offsets file, or the parametric hull of the main dimensions), the rudder pivoting
+    about its stock; mast, boom, main, headsails and spinnakers from the rig measurements
+    (:func:`logs.meshes.rig_meshes`), the sails pivoting about their tacks."""
     from yachtsim.forces.lines import hull_mesh
-    from yachtsim.logs.meshes import Mesh, boatfile_to_body, sail_mesh
+    from yachtsim.logs.meshes import Mesh, boatfile_to_body, hull_parts, rig_meshes
 
     boat = setup.dyn.boat
     hp = setup.dyn.hp
@@ -49,8 +50,9 @@ def boat_meshes(setup) -> list[Any]:
             r = boat.rudder
             x_le = r.x_root_le_m if r.x_root_le_m is not None else 0.95 * hp.lwl_m
             pivot = (xg - (x_le + 0.25 * r.root_chord_m), 0.0, zg)
-        out.append(Mesh(name, boatfile_to_body(v, xg, zg), np.asarray(t),
-                        colours.get(name, (0.5, 0.5, 0.5, 1.0)), pivot))
+        m = Mesh(name, boatfile_to_body(v, xg, zg), np.asarray(t),
+                 colours.get(name, (0.5, 0.5, 0.5, 1.0)), pivot)
+        out.extend(hull_parts(m, z_waterline_m=zg) if name == "hull" else [m])
     rig = boat.rig
     if rig is not None:
         x_bow = -0.6 * max(hp.loa_m - hp.lwl_m, 0.0)
@@ -60,22 +62,61 @@ def boat_meshes(setup) -> list[Any]:
         def body(x: float, z: float) -> tuple[float, float, float]:
             return (xg - x, 0.0, zg - z)
 
-        out.append(sail_mesh("main", body(x_mast, z_boom), body(x_mast, z_boom + rig.p_m),
-                             body(x_mast + rig.e_m, z_boom)))
+        heads = {}
         if boat.headsails:
             lpg = max(h.hlp_m for h in boat.headsails)
-            out.append(sail_mesh("jib", body(x_bow, rig.hbi_m), body(x_mast, rig.hbi_m + rig.i_m),
-                                 body(x_bow + 1.1 * lpg, rig.hbi_m + 0.3),
-                                 rgba=(0.95, 0.95, 0.8, 0.85)))
+            heads[boat.headsails[0].name] = (body(x_bow, rig.hbi_m),
+                                             body(x_mast, rig.hbi_m + rig.i_m),
+                                             body(x_bow + 1.1 * lpg, rig.hbi_m + 0.3))
+        kites = {}
+        for k in getattr(boat, "spinnakers", ()) or ():
+            hoist = rig.isp_m if rig.isp_m is not None else rig.i_m
+            tps = rig.tps_m if rig.tps_m is not None else rig.j_m
+            area = k.area_m2 or 1.6 * rig.i_m * rig.j_m
+            luff = float(np.hypot(hoist, tps))
+            kites[k.name] = (body(x_mast - tps, rig.hbi_m + 0.3),
+                             body(x_mast - 0.3, rig.hbi_m + hoist),
+                             body(x_mast - tps + 1.2 * area / luff, rig.hbi_m + 1.5))
+        top = rig.hbi_m + max(rig.bas_m + rig.p_m, rig.i_m) + 0.3
+        out.extend(rig_meshes(body(x_mast, rig.hbi_m), body(x_mast, top),
+                              (body(x_mast, z_boom), body(x_mast, z_boom + rig.p_m),
+                               body(x_mast + rig.e_m, z_boom)), heads, kites))
     return out
 
 
-def sheet_angles_rad(awa_deg: float) -> tuple[float, float]:
-    """(boom, jib) angles for the views: sheeted to leeward at about half the apparent wind
-    angle less 15 deg (a display convention, not a force-model input), + = to port."""
+def sail_sets(setup) -> tuple[str, ...]:
+    """Names of the aero model's sail sets ("main+jib", ...): ``sail_set`` indexes them."""
+    return tuple(getattr(setup.dyn.aero_model, "sail_sets", ()) or ())
+
+
+def scene_meshes(meshes: list[Any], sets: tuple[str, ...], sim: Any) -> list[Any]:
+    """The meshes for the MCAP scene: without the sails the initial sail set leaves down
+    (Foxglove draws every scene entity; the rerun view hides sails by ``sail_set`` itself)."""
+    from yachtsim.logs.meshes import sails_up
+
+    try:
+        obs = getattr(sim, "observe_arrays", sim.observe)()
+        index = int(np.asarray(obs["sail_set"]).reshape(-1)[0])
+    except (KeyError, IndexError, TypeError, ValueError):
+        return meshes
+    sails = [m.name for m in meshes if m.extra.get("kind") == "sail"]
+    up = sails_up(sails, sets, index)
+    return [m for m in meshes if m.extra.get("kind") != "sail" or m.name in up]
+
+
+def sheet_angles_rad(awa_deg: float, sheet: float = 1.0) -> tuple[float, float, float]:
+    """(boom, headsail, spinnaker) angles for the views: sheeted to leeward at about half the
+    apparent wind angle less 15 deg when trimmed (``sheet`` 1), weathervaning along the
+    apparent wind when released (``sheet`` 0); + = to port. A display convention, not a
+    force-model input."""
     side = 1.0 if awa_deg >= 0.0 else -1.0
-    boom = min(max(0.5 * (abs(awa_deg) - 15.0), 0.0), 85.0) * DEG
-    return side * boom, side * 0.7 * boom
+    a = abs(awa_deg)
+    boom = min(max(0.5 * (a - 15.0), 0.0), 85.0)
+    kite = min(max(0.6 * a - 10.0, 0.0), 80.0)
+    free = (1.0 - min(max(sheet, 0.0), 1.0))
+    boom += free * (min(a, 85.0) - boom)
+    kite += free * (min(a, 80.0) - kite)
+    return side * boom * DEG, side * 0.7 * boom * DEG, side * kite * DEG
 
 
 class RunLog:
@@ -120,18 +161,20 @@ class RunLog:
                                     metadata={**(metadata or {}), "run": {
                 "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
                 "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
-                "members": str(n), "yachtsim_version": __version__}}, overwrite=True)
+                "members": str(n), "sail_sets": ",".join(sail_sets(setup)),
+                "yachtsim_version": __version__}}, overwrite=True)
         self.meshes = boat_meshes(setup)
+        self.scene = scene_meshes(self.meshes, sail_sets(setup), setup.sim)  # for the MCAP
         if self.writer is not None:
             for name in self.names:
-                self.writer.write_scene(name, 0.0, self.meshes)
+                self.writer.write_scene(name, 0.0, self.scene)
         self.live = None
         if spawn:
             from yachtsim.logs.rerun_view import LiveView
 
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
-                                 start_epoch_ns=start_epoch_ns)
+                                 start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup))
 
     def sample(self, sim) -> None:
         obs = sim.observe_arrays()
@@ -146,13 +189,16 @@ class RunLog:
             pose = (state["north_m"], state["east_m"], state["down_m"],
                     state["heel_deg"] * DEG, state["pitch_deg"] * DEG,
                     state["heading_deg"] * DEG)
-            boom, jib = sheet_angles_rad(state["awa_deg"])
-            parts = {"rudder": -controls["rudder_deg"] * DEG, "main": boom, "jib": jib}
+            boom, jib, kite = sheet_angles_rad(state["awa_deg"], controls["sheet"])
+            parts = {"rudder": -controls["rudder_deg"] * DEG, "main": boom, "boom": boom}
+            parts.update((m.name, kite if m.extra.get("role") == "spinnaker" else jib)
+                         for m in self.meshes if m.extra.get("role") in ("headsail", "spinnaker"))
             if self.writer is not None:
                 self.writer.write_step(name, t, state=state, controls=controls, forces=forces,
                                        wind=wind, pose=pose, parts=parts)
             if self.live is not None:
-                self.live.log_step(name, t, state, pose=pose, forces=forces, parts=parts)
+                self.live.log_step(name, t, state, pose=pose, forces=forces, parts=parts,
+                                   controls=controls)
             if self.rrd_path is not None:
                 row = {"t_s": t, "boat": name, **state}
                 row.update({f"controls.{k}": v for k, v in controls.items()})
@@ -182,6 +228,7 @@ class RunLog:
                 tracks[name] = {k: np.array([r[k] for r in rows], float) for k in keys}
             tmp = self.rrd_path.with_name(f".{self.rrd_path.name}.{os.getpid()}.part")
             save_run_rrd(tmp, tracks, meshes={n: self.meshes for n in self.names},
-                         origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1])
+                         origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1],
+                         sail_sets=sail_sets(self.setup))
             os.replace(tmp, self.rrd_path)
             self.rows = []

@@ -1,5 +1,6 @@
-"""The run log of `yachtsim run`: the real hull mesh and trimmed sails in the MCAP scene and
-the rerun recording, the state channels read back, the rudder and sails moving as parts."""
+"""The run log of `yachtsim run`: the real hull mesh, rig and trimmed sails in the MCAP scene
+and the rerun recording, the state channels read back, the rudder and sails moving as parts,
+and the shipped Foxglove layout's topics and fields against it."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
     scn = tmp_path / "short.toml"
     text = (ROOT / "scenarios" / "tack.toml").read_text()
+    text = text.replace("duration_s = 120.0", "duration_s = 50.0")  # the tack is at 30 s
     scn.write_text(text.replace('"boats/', f'"{ROOT}/scenarios/boats/'))
     out = tmp_path / "run.mcap"
     rrd = tmp_path / "run.rrd"
@@ -27,7 +29,12 @@ def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
 
     d = read_run(out)
     meshes = {m.name: m for m in d.meshes["boat"]}
-    assert {"hull", "keel", "rudder", "main", "jib"} <= set(meshes)
+    assert {"hull", "bottom", "deck", "keel", "rudder", "mast", "boom", "main", "jib"} \
+        <= set(meshes)
+    assert "asym" not in meshes  # main+jib: the spinnaker is not in Foxglove's scene
+    assert d.metadata["run"]["sail_sets"].split(",")[:2] == ["main+jib", "main+asym"]
+    assert meshes["main"].extra["kind"] == "sail" and meshes["boom"].pivot == \
+        meshes["main"].pivot
     hull = meshes["hull"].vertices
     # YD-41: LOA 12.5 m; body axes, z down: the keel hangs below the hull, the sails above
     assert hull[:, 0].max() - hull[:, 0].min() == pytest.approx(12.5, abs=0.6)
@@ -39,3 +46,35 @@ def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
     # the tack at 30 s turns the boat through about twice the beat angle
     turn = np.ptp(np.unwrap(np.radians(np.asarray(heading, float))))
     assert np.degrees(turn) > 60.0
+    # the boom and the main turn together, to leeward: port (+) on starboard tack first
+    assert tr["parts.boom"][0] == tr["parts.main"][0] > 0.0
+    assert tr["parts.main"][-1] < 0.0
+    # every topic and field the shipped Foxglove layout plots is in this log
+    from mcap.reader import make_reader
+    from yachtsim.logs.foxglove_layout import foxglove_layout
+
+    with open(out, "rb") as f:
+        topics = {c.topic for c in make_reader(f).get_summary().channels.values()}
+    cfg = foxglove_layout()["configById"]
+    assert {"/boat/scene", "/boat/fix", "/tf"} <= topics
+    for c in cfg.values():
+        for p in c.get("paths", []):
+            topic, field = p["value"].split(".", 1)
+            assert topic in topics, p["value"]
+            key = field if topic == "/boat/state" else f"{topic.rsplit('/', 1)[1]}.{field}"
+            assert key in tr and np.isfinite(tr[key]).all(), p["value"]
+    # the rerun recording trims the sails: jib up all along (main+jib), reef = REEF
+    import rerun as rr
+
+    store = rr.chunk.RrdReader(str(rrd)).stream().collect()
+    scale = {}
+    for ch in store.stream():
+        if ch.entity_path in ("/world/boat/jib/mesh", "/world/boat/main/mesh") \
+                and not ch.is_static:
+            rb = ch.to_record_batch()
+            if "Transform3D:scale" in rb.schema.names:
+                col = rb.column(rb.schema.names.index("Transform3D:scale")).to_pylist()
+                scale[ch.entity_path] = np.array([v[0] for v in col])
+    assert np.all(scale["/world/boat/jib/mesh"][:, 2] == 1.0)
+    reef = tr["controls.reef"]
+    assert scale["/world/boat/main/mesh"][:, 2] == pytest.approx(reef, abs=1e-6)

@@ -71,7 +71,7 @@ class LiveLog:
         if self._resend_scene and self.writer is not None:
             self._resend_scene = False
             for name in [*self.runlog.names, *sorted(self._others)]:
-                self.writer.write_scene(name, t, self.runlog.meshes)
+                self.writer.write_scene(name, t, self.runlog.scene)
         self.runlog.sample(sim)
         if race and self.writer is not None:
             self.writer.write_race("boat", t, race)
@@ -81,7 +81,7 @@ class LiveLog:
                     0.0, state["heading_deg"] * DEG)
             if self.writer is not None:
                 if name not in self._others:
-                    self.writer.write_scene(name, t, self.runlog.meshes)
+                    self.writer.write_scene(name, t, self.runlog.scene)
                 self.writer.write_step(name, t, state=state, pose=pose)
             if self.runlog.live is not None:
                 self.runlog.live.log_step(name, t, state, pose=pose)

@@ -110,11 +110,10 @@ def run(args: argparse.Namespace) -> int:
 
         crossover_png(p, args.crossover)
     if args.rerun:
+        from yachtsim.cli.view import polar_record
         from yachtsim.logs.rerun_view import save_polar_rrd
 
-        d = p.to_json_dict()
-        rows = {"tws_kn": d["tws_kn"], "twa_deg": d["twa_deg"], "speed_kn": d["speed_kn"],
-                "sail": d["sail"]}
+        rows = polar_record(p)
         write_atomic(args.rerun, lambda tmp: save_polar_rrd(tmp, rows))
     if args.json:
         print_json(p.to_json_dict())

@@ -43,6 +43,44 @@ def _load_polar(path: Path) -> dict[str, Any] | None:
     return data
 
 
+def polar_record(p: Any) -> dict[str, Any]:
+    """A `vpp.polar.Polar` as the plain record `logs.rerun_polar.log_polar` draws: the grid,
+    sails, beat / run optima and the dense curve of the VPP's smoothing rule
+    (`vpp.vmc.splined_speeds`, every 2 deg from the beat to the run angle) per TWS."""
+    from yachtsim.vpp.vmc import splined_speeds
+
+    d = p.to_json_dict()
+    out = {k: d[k] for k in ("tws_kn", "twa_deg", "speed_kn", "sail", "beat_angle_deg",
+                             "beat_speed_kn", "run_angle_deg", "run_speed_kn") if k in d}
+    dense_a: list[list[float]] = []
+    dense_s: list[list[float]] = []
+    for t in p.tws_kn:
+        try:
+            a, v = splined_speeds(p, float(t))
+        except ValueError:
+            a, v = [], []
+        dense_a.append([float(x) for x in a])
+        dense_s.append([float(x) for x in v])
+    out["dense"] = {"twa_deg": dense_a, "speed_kn": dense_s}
+    return out
+
+
+def _polar_for_view(path: Path) -> dict[str, Any]:
+    """Our polar JSON with its optima (a full `Polar`): the dense record; a bare table
+    (``tws_kn``, ``twa_deg``, ``speed_kn``): as it is."""
+    from yachtsim.forces.errors import UserError
+
+    data = _load_polar(path)
+    if {"beat_angle_deg", "beat_vmg_kn", "run_angle_deg", "run_vmg_kn"} <= set(data):
+        from yachtsim.vpp.polar import Polar
+
+        try:
+            return polar_record(Polar.from_json_dict(data, str(path)))
+        except UserError:
+            pass  # fall back on the bare table; its own check names what is wrong
+    return data
+
+
 def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import check_output_path, print_json, write_atomic
     from yachtsim.forces.errors import UserError
@@ -71,9 +109,9 @@ def run(args: argparse.Namespace) -> int:
     spawn = bool(display and (args.spawn or out is None))
 
     if is_polar:
-        polar = _load_polar(src)
+        polar = _polar_for_view(src)
         try:
-            rv._polar_arrays(polar)
+            rv.polar_arrays(polar)
         except (ValueError, TypeError) as exc:
             raise UserError(f"{src}: {exc}") from None
         summary: dict[str, Any] = {"file": str(src), "kind": "polar",
@@ -82,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
         def emit(rec: Any) -> None:
             rv.log_polar(rec, polar)
 
-        blueprint = rv.polar_blueprint()
+        blueprint = rv.polar_blueprint(polar)
     else:
         from yachtsim.logs.mcap_reader import LogFormatError, read_run
 
@@ -96,12 +134,15 @@ def run(args: argparse.Namespace) -> int:
         summary = {"file": str(src), "kind": "run", "ours": data.ours, "complete": data.complete,
                    "boats": {b: int(len(tr.get("t_s", ()))) for b, tr in data.tracks.items()}}
 
+        sets = [x for x in data.metadata.get("run", {}).get("sail_sets", "").split(",") if x]
+
         def emit(rec: Any) -> None:
             rv.log_run(rec, data.tracks, meshes=data.meshes, origin_lat_deg=data.origin_lat_deg,
                        origin_lon_deg=data.origin_lon_deg, origin_alt_m=data.origin_alt_m,
-                       start_epoch_ns=data.start_epoch_ns or None)
+                       start_epoch_ns=data.start_epoch_ns or None, sail_sets=sets)
 
-        blueprint = rv.run_blueprint(list(data.tracks))
+        blueprint = rv.run_blueprint_for(data.tracks, origin=(
+            data.origin_lat_deg, data.origin_lon_deg, data.origin_alt_m))
 
     def write(tmp: Path) -> None:
         rec = rv.open_recording(tmp, blueprint=blueprint, recording_id=src.stem)
