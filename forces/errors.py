@@ -19,3 +19,7 @@ class UserError(Exception):
 class ConvergenceError(RuntimeError):
     """A solver did not converge where a caller required it to."""
 
+
+
+class InputWarning(UserWarning):
+    """A user's input that is plausible but suspicious (the CLI prints it as one line)."""

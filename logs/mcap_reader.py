@@ -3,6 +3,13 @@ FrameTransform channels (protobuf or JSON encoded).
 
 The file is read as a stream of records (no seeking, no summary needed), so a file whose
 writer was killed is recovered up to its last complete chunk (``RunData.complete = False``).
+:func:`recover` copies what such a file holds (every schema, channel, metadata record and
+message of its complete chunks) into a new, complete MCAP that any reader opens
+(``yachtsim recover FILE.part -o FILE.mcap``).
+
+Inputs go through :mod:`yachtsim.files` (a regular file within the log cap, never a FIFO or a
+device); the file is memory-mapped, not read into memory, so a log of several GB costs its
+decompressed messages only. Every problem with the file is one :class:`LogFormatError` line.
 """
 
 from __future__ import annotations
@@ -23,7 +30,7 @@ from yachtsim.logs.frames import quat_to_euler
 from yachtsim.logs.meshes import Mesh
 from yachtsim.logs.track import JSON_GROUPS
 
-__all__ = ["RunData", "LogFormatError", "read_run", "read_track"]
+__all__ = ["RunData", "LogFormatError", "read_run", "read_track", "recover"]
 
 _TF = ("foxglove.FrameTransform", "foxglove.FrameTransforms")
 _FIX = ("foxglove.LocationFix", "foxglove.LocationFixes")
@@ -163,6 +170,9 @@ _MAGIC = b"\x89MCAP0\r\n"
 _OP_FOOTER, _OP_SCHEMA, _OP_CHANNEL, _OP_MESSAGE, _OP_CHUNK, _OP_METADATA = 2, 3, 4, 5, 6, 12
 
 
+_MAX_CHUNK = 1 << 30
+
+
 class _Truncated(Exception):
     pass
 
@@ -203,8 +213,8 @@ def _records(buf: memoryview, out: list[tuple], top: bool) -> bool:
         if end > n:
             return False
         if op == _OP_MESSAGE:
-            cid, _seq, log_time = unpack_from("<HIQ", buf, start)
-            out.append(("m", cid, log_time, buf[start + 22:end]))
+            cid, seq, log_time, pub = unpack_from("<HIQQ", buf, start)
+            out.append(("m", cid, log_time, buf[start + 22:end], pub, seq))
         elif op == _OP_CHUNK and top:
             _t0, _t1, usize, _crc = unpack_from("<QQQI", buf, start)
             comp, p = _str(buf, start + 28)
@@ -212,6 +222,8 @@ def _records(buf: memoryview, out: list[tuple], top: bool) -> bool:
             data = buf[p + 8:p + 8 + clen]
             if p + 8 + clen > end:
                 return False
+            if usize > _MAX_CHUNK:  # a damaged header: no real writer makes such chunks
+                raise _Truncated
             if comp == "zstd":
                 import zstandard
 
@@ -236,7 +248,8 @@ def _records(buf: memoryview, out: list[tuple], top: bool) -> bool:
             cid, sid = unpack_from("<HH", buf, start)
             topic, p = _str(buf, start + 4)
             enc, p = _str(buf, p)
-            out.append(("c", cid, sid, topic, enc))
+            meta, p = _map(buf, p)
+            out.append(("c", cid, sid, topic, enc, meta))
         elif op == _OP_METADATA:
             name, p = _str(buf, start)
             meta, p = _map(buf, p)
@@ -258,11 +271,13 @@ def _records_slow(path: Path) -> tuple[list[tuple], bool]:
         try:
             for rec in StreamReader(f, emit_chunks=False).records:
                 if isinstance(rec, Message):
-                    out.append(("m", rec.channel_id, rec.log_time, rec.data))
+                    out.append(("m", rec.channel_id, rec.log_time, rec.data, rec.publish_time,
+                                rec.sequence))
                 elif isinstance(rec, Schema):
                     out.append(("s", rec))
                 elif isinstance(rec, Channel):
-                    out.append(("c", rec.id, rec.schema_id, rec.topic, rec.message_encoding))
+                    out.append(("c", rec.id, rec.schema_id, rec.topic, rec.message_encoding,
+                                dict(rec.metadata)))
                 elif isinstance(rec, Metadata):
                     out.append(("d", rec.name, dict(rec.metadata)))
                 elif isinstance(rec, Footer):
@@ -273,26 +288,54 @@ def _records_slow(path: Path) -> tuple[list[tuple], bool]:
 
 
 def _iter_records(path: Path) -> tuple[list[tuple], bool]:
-    data = path.read_bytes()
-    if data[:8] != _MAGIC:
-        raise LogFormatError(f"{path}: not an MCAP file")
+    import mmap
+
+    from yachtsim import files
+
+    with files.open_binary(path, "log file", ".mcap", error=LogFormatError) as fh:
+        try:
+            size = os.fstat(fh.fileno()).st_size
+            head = fh.read(8)
+        except OSError as exc:
+            raise LogFormatError(f"{path}: cannot read the log ({exc.strerror})") from None
+        if size == 0:
+            raise LogFormatError(f"{path}: empty file, not an MCAP log")
+        if head != _MAGIC:
+            raise LogFormatError(f"{path}: not an MCAP file")
+        try:
+            data = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
+        except (OSError, ValueError) as exc:
+            raise LogFormatError(f"{path}: cannot read the log ({exc})") from None
     out: list[tuple] = []
+    view = memoryview(data)
     try:
-        complete = _records(memoryview(data)[8:], out, top=True)
-    except (_Truncated, struct.error):
-        complete = False
-    except Exception:
-        return _records_slow(path)
+        try:
+            complete = _records(view[8:], out, top=True)
+        except (_Truncated, struct.error):
+            complete = False
+        except Exception:
+            out = []
+            complete = False
+        if not complete and not any(r[0] == "m" for r in out):
+            try:  # the record parser of the mcap library, in case ours stopped early
+                slow, slow_complete = _records_slow(path)
+            except Exception:  # noqa: BLE001 - damaged beyond both parsers
+                slow, slow_complete = [], False
+            if len(slow) > len(out):
+                out, complete = slow, slow_complete
+        # message payloads must outlive the map: copy them out
+        out = [(r[0], r[1], r[2], bytes(r[3]), *r[4:])
+               if r[0] == "m" and isinstance(r[3], memoryview) and r[3].obj is data else r
+               for r in out]
+    finally:
+        view.release()
+        data.close()
     return out, complete
 
 
 def read_run(path: str | os.PathLike[str]) -> RunData:
     """Read a log into `RunData` (tracks, meshes, metadata, origin, start epoch)."""
     path = Path(path)
-    if path.is_dir():
-        raise LogFormatError(f"{path}: is a folder; give an .mcap file")
-    if not path.is_file():
-        raise LogFormatError(f"{path}: no such file")
     records, complete = _iter_records(path)
     schemas: dict[int, Any] = {}
     channels: dict[int, tuple[str, str, Callable[[bytes], Any] | None, str]] = {}
@@ -301,7 +344,7 @@ def read_run(path: str | os.PathLike[str]) -> RunData:
     for rec in records:
         kind = rec[0]
         if kind == "m":
-            _k, cid, log_time, data = rec
+            cid, log_time, data = rec[1], rec[2], rec[3]
             ch = channels.get(cid)
             if ch is None:
                 continue
@@ -332,7 +375,7 @@ def read_run(path: str | os.PathLike[str]) -> RunData:
         elif kind == "s":
             schemas[rec[1].id] = rec[1]
         elif kind == "c":
-            _k, cid, sid, topic, enc = rec
+            cid, sid, topic, enc = rec[1:5]
             sch = schemas.get(sid)
             sname = sch.name if sch is not None else ""
             try:
@@ -407,3 +450,68 @@ def read_track(path: str | os.PathLike[str]) -> dict[str, dict[str, np.ndarray]]
         raise LogFormatError(f"{path}: no boat track (no yachtsim state, FrameTransform or "
                              "LocationFix channel)")
     return run.tracks
+
+
+@dataclass
+class Recovered:
+    """What :func:`recover` copied."""
+
+    messages: int
+    channels: int
+    metadata: int
+    complete: bool  # the source had its footer (nothing was missing)
+    first_s: float  # log time of the first and last message, s since the epoch
+    last_s: float
+
+
+def recover(src: str | os.PathLike[str], dst: str | os.PathLike[str]) -> Recovered:
+    """Write every schema, channel, metadata record and message readable in ``src`` (an MCAP
+    whose writer was killed: no summary, no footer, an open chunk) to ``dst`` as a complete,
+    indexed MCAP (zstd chunks). Raises :class:`LogFormatError` when ``src`` holds no message."""
+    from mcap.writer import CompressionType, Writer
+
+    src = Path(src)
+    records, complete = _iter_records(src)
+    n_msg = sum(1 for r in records if r[0] == "m")
+    if n_msg == 0:
+        raise LogFormatError(f"{src}: no complete message to recover (the writer was stopped "
+                             "before its first chunk was written)")
+    schemas: dict[int, int] = {}
+    channels: dict[int, int] = {}
+    pending: dict[int, tuple] = {}
+    n_meta = 0
+    times: list[int] = []
+    with open(dst, "wb") as fh:
+        w = Writer(fh, compression=CompressionType.ZSTD, chunk_size=1 << 20)
+        w.start(profile="", library="yachtsim recover")
+        for rec in records:
+            kind = rec[0]
+            if kind == "s":
+                sch = rec[1]
+                if sch.id not in schemas:
+                    schemas[sch.id] = w.register_schema(sch.name, sch.encoding, sch.data)
+            elif kind == "c":
+                cid, sid, topic, enc, meta = rec[1:6]
+                if cid in channels:
+                    continue
+                if sid != 0 and sid not in schemas:
+                    pending[cid] = rec  # its schema comes later (should not happen)
+                    continue
+                channels[cid] = w.register_channel(topic, enc, schemas.get(sid, 0), meta)
+            elif kind == "d":
+                w.add_metadata(rec[1], rec[2])
+                n_meta += 1
+            elif kind == "m":
+                cid = rec[1]
+                if cid not in channels and cid in pending:
+                    _k, _c, sid, topic, enc, meta = pending.pop(cid)
+                    channels[cid] = w.register_channel(topic, enc, schemas.get(sid, 0), meta)
+                if cid not in channels:
+                    continue
+                w.add_message(channels[cid], rec[2], bytes(rec[3]), rec[4], rec[5])
+                times.append(rec[2])
+        w.finish()
+        fh.flush()
+        os.fsync(fh.fileno())
+    return Recovered(messages=len(times), channels=len(channels), metadata=n_meta,
+                     complete=complete, first_s=min(times) / 1e9, last_s=max(times) / 1e9)

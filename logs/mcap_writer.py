@@ -15,14 +15,22 @@ compression is single-threaded, so identical calls give byte-identical files.
 Calls are queued in memory and written every ``flush_every`` records and on close; the LocationFix
 conversion is done vectorised per batch (a scalar pymap3d call costs ~80 µs, a batched one
 ~0.15 µs per point). Leaving the ``with`` block (also through KeyboardInterrupt) closes the file
-properly; a killed process loses the queue and the open chunk only.
+properly; a killed process loses the queue and the open chunk only (``yachtsim recover`` makes
+a complete file of the rest, :func:`yachtsim.logs.mcap_reader.recover`).
+
+Write errors are ``OSError``: a full disk is found before each flush (less than
+:data:`MIN_FREE_BYTES` free on the file's device raises ``ENOSPC`` at once, instead of the
+writer failing message by message) and any error the MCAP library reports at close is raised
+as an ``OSError`` too, so callers handle one exception type.
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
+import shutil
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -42,6 +50,7 @@ from yachtsim.logs.track import (
 FORMAT = "yachtsim-log/1"
 DEFAULT_START_EPOCH_NS = 1_767_225_600_000_000_000  # 2026-01-01T00:00:00Z
 DEFAULT_CHUNK_SIZE = 256 * 1024
+MIN_FREE_BYTES = 4 * DEFAULT_CHUNK_SIZE
 _NUMBER_TYPES = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
 _TITLES = {"state": "yachtsim.State", "controls": "yachtsim.Controls",
            "forces": "yachtsim.Forces", "wind": "yachtsim.Wind", "race": "yachtsim.Race"}
@@ -125,6 +134,8 @@ class RunWriter:
             raise ValueError(f"origin ({origin_lat_deg}, {origin_lon_deg}) is not a lat/lon")
         self.start_epoch_ns = int(start_epoch_ns)
         self.origin = (float(origin_lat_deg), float(origin_lon_deg), float(origin_alt_m))
+        self._min_free = max(MIN_FREE_BYTES, 4 * int(chunk_size))
+        self._check_space()
         self.flush_every = max(1, int(flush_every))
         comp = {"zstd": MCAPCompression.Zstd, "lz4": MCAPCompression.Lz4, "none": None}[compression]
         self._ctx = foxglove.Context()
@@ -346,11 +357,22 @@ class RunWriter:
             self.flush()
 
     # ----------------------------------------------------------------- flushing
+    def _check_space(self) -> None:
+        folder = self.path.parent if str(self.path.parent) else Path(".")
+        try:
+            free = shutil.disk_usage(folder).free
+        except OSError:
+            return
+        if free < self._min_free:
+            raise OSError(errno.ENOSPC, f"no space left on the device of {folder} "
+                          f"({free} bytes free)", str(self.path))
+
     def flush(self) -> None:
         """Encode and hand the queued records to the MCAP writer."""
         pending, self._pending = self._pending, []
         if not pending:
             return
+        self._check_space()
         from foxglove.messages import (
             FrameTransform,
             LocationFix,
@@ -463,7 +485,12 @@ class RunWriter:
             self.flush()
         finally:
             self._closed = True
-            self._writer.close()
+            try:
+                self._writer.close()
+            except RuntimeError as exc:  # the MCAP library's I/O errors
+                text = str(exc)
+                code = errno.ENOSPC if "space" in text.lower() else errno.EIO
+                raise OSError(code, text, str(self.path)) from None
 
     def __del__(self) -> None:  # a writer dropped without close(): still finish the file
         try:

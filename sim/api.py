@@ -290,31 +290,60 @@ class ScenarioSetup:
 
 
 def _rudder_table_from_log(path: str, scn: Scenario) -> list[list[float]]:
+    """[[t_s, rudder_deg], ...] from a prescribed-rudder log: one of our MCAP run logs, or a
+    CSV with the columns t_s and rudder_deg. Every problem is one line naming the file."""
+    import math
     from pathlib import Path
+
+    from yachtsim.forces.files import check_user_input, read_user_text
+    from yachtsim.logs.errors import LogFormatError
 
     p = Path(path)
     if not p.is_absolute():
         p = scn.path.parent / p
-    if not p.exists():
-        raise UserError(f"{scn.path}: prescribed.log = {path!r}: no such file")
+    where = f"{scn.path}: prescribed.log = {path!r}"
+    try:
+        check_user_input(p, "prescribed rudder log", ".mcap or .csv")
+    except UserError as exc:
+        raise UserError(f"{where}: {exc}") from None
     if p.suffix.lower() == ".mcap":
         from yachtsim.logs.mcap_reader import read_track
 
-        tracks = read_track(p)
+        try:
+            tracks = read_track(p)
+        except LogFormatError as exc:
+            raise UserError(f"{where}: {exc}") from None
         tr = next(iter(tracks.values()))
         key = "controls.rudder_deg" if "controls.rudder_deg" in tr else "rudder_deg"
         tkey = "controls.t_s" if key.startswith("controls.") and "controls.t_s" in tr else "t_s"
-        if key not in tr:
-            raise UserError(f"{scn.path}: prescribed.log = {path!r}: no rudder_deg channel")
-        return [[float(a), float(b)] for a, b in zip(tr[tkey], tr[key], strict=False)]
-    import csv
+        if key not in tr or tkey not in tr:
+            raise UserError(f"{where}: no rudder_deg channel")
+        rows = [[float(a), float(b)] for a, b in zip(tr[tkey], tr[key], strict=False)]
+    else:
+        import csv
 
-    with p.open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "t_s" not in rows[0] or "rudder_deg" not in rows[0]:
-        raise UserError(f"{scn.path}: prescribed.log = {path!r}: a CSV needs the columns t_s "
-                        "and rudder_deg")
-    return [[float(r["t_s"]), float(r["rudder_deg"])] for r in rows]
+        text = read_user_text(p, "prescribed rudder log", ".mcap or .csv")
+        table = list(csv.DictReader(text.splitlines()))
+        if not table or "t_s" not in table[0] or "rudder_deg" not in table[0]:
+            raise UserError(f"{where}: a CSV needs the columns t_s and rudder_deg")
+        rows = []
+        for i, r in enumerate(table):
+            try:
+                rows.append([float(r["t_s"]), float(r["rudder_deg"])])
+            except (TypeError, ValueError):
+                raise UserError(f"{where}: line {i + 2}: t_s and rudder_deg must be numbers, "
+                                f"got {r.get('t_s')!r}, {r.get('rudder_deg')!r}") from None
+    if not rows:
+        raise UserError(f"{where}: no rudder samples")
+    for i, (t, a) in enumerate(rows):
+        if not (math.isfinite(t) and math.isfinite(a)) or abs(a) > 90.0:
+            raise UserError(f"{where}: sample {i + 1} (t_s = {t!r}, rudder_deg = {a!r}): "
+                            "times and angles must be finite numbers, angles within "
+                            "-90..90 deg")
+    ts = [r[0] for r in rows]
+    if any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
+        raise UserError(f"{where}: the times (t_s) must increase")
+    return rows
 
 
 def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
@@ -382,6 +411,12 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                                 + ", ".join(repr(s) for s in sets + ("none",)))
             sail_idx = sets.index(sail) if sail in sets else 0
     else:
+        sets = tuple(getattr(am, "sail_sets", ()))
+        if isinstance(sail, bool) or float(sail) != int(sail) or \
+                (am is not None and not 0 <= int(sail) < len(sets)):
+            names = ", ".join(f"{i} ({s})" for i, s in enumerate(sets))
+            raise UserError(f"{scn.path}: initial.sail_set = {sail!r}: allowed: {names}, or "
+                            "a sail-set name, or 'none'")
         sail_idx = int(sail)
     tws0 = float(wind.at(0.0)[0])
     twa_spec = ini.get("twa_deg", "beat")
@@ -484,7 +519,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                      controller="none" if ctl == "none" else "autopilot",
                      autotrim=table, events=events, trim=trim_fixed or None,
                      actuator_overrides=over,
-                     record_every=max(1, int(round(1.0 / (rate_hz * dt)))), name=scn.name)
+                     record_every=min(log_every(rate_hz, dt), max(1, int(round(0.1 / dt)))),
+                     name=scn.name)
     if turn_rate is not None:
         sim.autopilot.turn_rate = turn_rate
     if "twa_deg" in asec or "heading_deg" in asec:
@@ -566,6 +602,11 @@ def run_scenario(scn: Scenario | str, *, dt_s: float | None = None,
     return execute(setup, realtime=realtime, on_sample=on_sample, progress=progress)
 
 
+def log_every(rate_hz: float, dt_s: float) -> int:
+    """Steps between two logged samples at ``rate_hz`` ([outputs] rate_hz)."""
+    return max(1, int(round(1.0 / (rate_hz * dt_s)))) if rate_hz * dt_s > 1e-12 else 1 << 62
+
+
 def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=None,
             progress=None) -> ScenarioRun:
     """Step a prepared scenario to its duration, then evaluate gates and the summary."""
@@ -576,7 +617,9 @@ def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=No
     steps = int(round(setup.scenario.duration_s / sim.dt_s))
     pacer = Pacer(sim.dt_s, realtime) if realtime else None
     sim.record()
-    every = sim.recorder.every
+    # the log follows [outputs] rate_hz; the summary and gates come from the simulation's own
+    # recorder (at least 10 Hz), whatever the log rate
+    every = log_every(float(setup.scenario.section("outputs").get("rate_hz", 10.0)), sim.dt_s)
     for i in range(steps):
         if on_sample is not None and i % every == 0:
             on_sample(sim)

@@ -2,13 +2,17 @@
 channels, ``docs/logs.md``) and an optional rerun recording written at the end.
 
 An ensemble logs its first :data:`MAX_LOGGED` members as boats ``m000``, ``m001`` ... (one
-boat is called ``boat``). The MCAP is written to a temporary name next to the target and
-renamed when complete, so an interrupted run never leaves a half file under the final name.
+boat is called ``boat``). The MCAP and the rerun recording are written to temporary names next
+to their targets (``yachtsim.files``: ``.NAME.PID.RANDOM.part``), checked to be complete and
+renamed, so a failed or killed run never leaves a half file under the final name. ``close()``
+after Ctrl-C or SIGTERM keeps what was simulated (a valid log, marked ``interrupted``);
+``discard()`` after an error removes the temporary files. ``exclusive``: never replace an
+existing file (default names: the next free name ``NAME-1`` ...). Write errors (a full disk)
+are one-line :class:`~yachtsim.forces.errors.UserError`.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any
 
@@ -124,7 +128,8 @@ class RunLog:
                  forces: bool | None = None, spawn: bool = False,
                  origin_deg: tuple[float, float] | None = None,
                  start_epoch_ns: int | None = None,
-                 metadata: dict[str, dict[str, str]] | None = None) -> None:
+                 metadata: dict[str, dict[str, str]] | None = None,
+                 exclusive: bool = False) -> None:
         """``origin_deg`` / ``start_epoch_ns`` override the scenario's geographic origin and the
         default epoch of sim time 0 (a live session: the real UTC time, a followed master's
         origin); ``metadata`` adds MCAP metadata records."""
@@ -136,38 +141,46 @@ class RunLog:
         out = setup.scenario.section("outputs")
         self.forces = bool(out.get("forces", True)) if forces is None else forces
         self.writer = None
+        self.live = None
         self.tmp = None
+        self.exclusive = exclusive
+        self.last_t_s: float | None = None
         self.rows: list[dict[str, Any]] = []
         lat = float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0]))
         lon = float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1]))
         if origin_deg is not None:
             lat, lon = float(origin_deg[0]), float(origin_deg[1])
-        if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 360.0):
+        if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
             from yachtsim.forces.errors import UserError
 
             raise UserError(f"{setup.scenario.path}: outputs.origin_lat_deg/origin_lon_deg = "
                             f"{lat:g}, {lon:g}: latitude must lie in -90..90 deg and longitude "
-                            "in -180..360 deg")
+                            "in -180..180 deg")
         self.origin = (lat, lon)
         if self.mcap_path is not None:
+            from yachtsim.forces.files import create_temp_output, output_error
             from yachtsim.logs.mcap_writer import RunWriter
 
             from yachtsim import __version__
 
-            self.tmp = self.mcap_path.with_name(f".{self.mcap_path.name}.{os.getpid()}.part")
+            self.tmp = create_temp_output(self.mcap_path)
             scn = setup.scenario
             extra = {} if start_epoch_ns is None else {"start_epoch_ns": int(start_epoch_ns)}
-            self.writer = RunWriter(self.tmp, origin_lat_deg=lat, origin_lon_deg=lon, **extra,
-                                    metadata={**(metadata or {}), "run": {
-                "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
-                "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
-                "members": str(n), "sail_sets": ",".join(sail_sets(setup)),
-                "yachtsim_version": __version__}}, overwrite=True)
+            try:
+                self.writer = RunWriter(self.tmp, origin_lat_deg=lat, origin_lon_deg=lon,
+                                        **extra, metadata={**(metadata or {}), "run": {
+                    "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
+                    "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
+                    "members": str(n), "sail_sets": ",".join(sail_sets(setup)),
+                    "yachtsim_version": __version__}}, overwrite=True)
+            except OSError as exc:
+                self.tmp.unlink(missing_ok=True)
+                raise output_error(self.mcap_path, exc) from None
         self.meshes = boat_meshes(setup)
         self.scene = scene_meshes(self.meshes, sail_sets(setup), setup.sim)  # for the MCAP
         if self.writer is not None:
             for name in self.names:
-                self.writer.write_scene(name, 0.0, self.scene)
+                self._guarded(self.writer.write_scene, name, 0.0, self.scene)
         self.live = None
         if spawn:
             from yachtsim.logs.rerun_view import LiveView
@@ -176,10 +189,21 @@ class RunLog:
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
                                  start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup))
 
+    def _guarded(self, fn, *args, **kwargs) -> None:
+        """Call a writer method; a write error (a full disk) ends the run with one line."""
+        try:
+            fn(*args, **kwargs)
+        except OSError as exc:
+            from yachtsim.forces.files import output_error
+
+            self.discard()
+            raise output_error(self.mcap_path, exc) from None
+
     def sample(self, sim) -> None:
         obs = sim.observe_arrays()
         frc = sim.forces() if self.forces else {}
         t = float(sim.t_s)
+        self.last_t_s = t
         for i, name in enumerate(self.names):
             state = {k: float(obs[k][i]) for k in STATE_KEYS}
             controls = {k: float(obs[k][i]) for k in CONTROL_KEYS}
@@ -194,8 +218,8 @@ class RunLog:
             parts.update((m.name, kite if m.extra.get("role") == "spinnaker" else jib)
                          for m in self.meshes if m.extra.get("role") in ("headsail", "spinnaker"))
             if self.writer is not None:
-                self.writer.write_step(name, t, state=state, controls=controls, forces=forces,
-                                       wind=wind, pose=pose, parts=parts)
+                self._guarded(self.writer.write_step, name, t, state=state, controls=controls,
+                              forces=forces, wind=wind, pose=pose, parts=parts)
             if self.live is not None:
                 self.live.log_step(name, t, state, pose=pose, forces=forces, parts=parts,
                                    controls=controls)
@@ -209,15 +233,46 @@ class RunLog:
                 row.update({f"parts.{k}": v for k, v in parts.items()})
                 self.rows.append(row)
 
-    def close(self) -> None:
+    def discard(self) -> None:
+        """After an error: stop writing and remove the temporary files (nothing is placed)."""
         if self.live is not None:
             self.live.close()
             self.live = None
         if self.writer is not None:
-            self.writer.close()
+            try:
+                self.writer.close()
+            except OSError:
+                pass
             self.writer = None
+        if self.tmp is not None:
+            self.tmp.unlink(missing_ok=True)
+            self.tmp = None
+        self.rows = []
+
+    def close(self, interrupted: bool = False) -> None:
+        """Finish the outputs and rename them onto their names (``self.mcap_path`` is then the
+        name the log was given). ``interrupted``: the run was stopped (Ctrl-C, SIGTERM); the
+        log holds what was simulated and says so in its ``interrupted`` metadata record."""
+        from yachtsim.forces.files import create_temp_output, output_error, place_output
+        from yachtsim.logs.outputs import check_mcap, check_rrd
+
+        if self.live is not None:
+            self.live.close()
+            self.live = None
+        if self.writer is not None:
+            writer, self.writer = self.writer, None
+            try:
+                if interrupted:
+                    writer.add_metadata("interrupted", {"at_t_s": repr(self.last_t_s)})
+                writer.close()
+            except OSError as exc:
+                if self.tmp is not None:
+                    self.tmp.unlink(missing_ok=True)
+                raise output_error(self.mcap_path, exc) from None
             if self.tmp is not None and self.tmp.exists():
-                os.replace(self.tmp, self.mcap_path)
+                self.mcap_path = place_output(self.tmp, self.mcap_path, verify=check_mcap,
+                                              exclusive=self.exclusive)
+            self.tmp = None
         if self.rrd_path is not None and self.rows:
             from yachtsim.logs.rerun_view import save_run_rrd
 
@@ -226,9 +281,17 @@ class RunLog:
                 rows = [r for r in self.rows if r["boat"] == name]
                 keys = [k for k in rows[0] if k != "boat"]
                 tracks[name] = {k: np.array([r[k] for r in rows], float) for k in keys}
-            tmp = self.rrd_path.with_name(f".{self.rrd_path.name}.{os.getpid()}.part")
-            save_run_rrd(tmp, tracks, meshes={n: self.meshes for n in self.names},
-                         origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1],
-                         sail_sets=sail_sets(self.setup))
-            os.replace(tmp, self.rrd_path)
             self.rows = []
+            from yachtsim.logs.outputs import oserror_writes
+
+            tmp = create_temp_output(self.rrd_path)
+            try:
+                oserror_writes(lambda p: save_run_rrd(
+                    p, tracks, meshes={n: self.meshes for n in self.names},
+                    origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1],
+                    sail_sets=sail_sets(self.setup)))(tmp)
+            except OSError as exc:
+                tmp.unlink(missing_ok=True)
+                raise output_error(self.rrd_path, exc) from None
+            self.rrd_path = place_output(tmp, self.rrd_path, verify=check_rrd,
+                                         exclusive=self.exclusive)

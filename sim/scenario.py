@@ -2,14 +2,17 @@
 
 Validated like the boat files: every problem is reported on its own line naming the file, the
 key (dotted path), the value and what is allowed; unknown keys are errors (with the closest
-allowed key suggested). The full key list is :data:`SCHEMA` and ``docs/sim.md``.
+allowed key suggested). The full key list is :data:`SCHEMA` and ``docs/sim.md``. Every number
+has a physical range (:data:`RANGES`; any other number must be finite and within
+:data:`MAX_ABS`), so no value can overflow a later computation. The file is read through
+``yachtsim.files`` (a regular file of at most 4 MiB; deep nesting or a number of thousands of
+digits is one line).
 """
 
 from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -77,6 +80,76 @@ SCHEMA: dict[str, Any] = {
                  "tws_sd_pct": NONNEG, "twd_sd_deg": NONNEG, "twa_sd_deg": NONNEG},
 }
 SHIFT_KEYS = {"t_s": NUM, "dtwd_deg": NUM, "dtws_kn": NUM, "rise_s": POS}
+
+MAX_DURATION_S = 7 * 86400.0
+MAX_MEMBERS = 100_000
+MAX_ABS = 1e6
+"""Bound on any number without a range of its own in :data:`RANGES`."""
+
+RANGES: dict[str, tuple[float, float]] = {
+    # (lowest, highest) allowed, inclusive; "manoeuvres.*" applies to every manoeuvre
+    "duration_s": (0.0, MAX_DURATION_S), "dt_s": (1e-4, 0.2), "seed": (0, 2**63 - 1),
+    "wind.tws_kn": (0.0, 80.0), "wind.twd_deg": (-360.0, 360.0),
+    "wind.gust_sigma_kn": (0.0, 20.0), "wind.gust_dir_sigma_deg": (0.0, 90.0),
+    "wind.gust_tau_s": (0.0, 3600.0), "wind.osc_amplitude_deg": (0.0, 90.0),
+    "wind.osc_period_s": (0.0, 86400.0), "wind.osc_phase_deg": (-360.0, 360.0),
+    "wind.ramp_kn_per_s": (-10.0, 10.0), "wind.ramp_deg_per_s": (-30.0, 30.0),
+    "wind.ramp_start_s": (0.0, MAX_DURATION_S), "wind.ramp_end_s": (0.0, MAX_DURATION_S),
+    "wind.shifts.t_s": (0.0, MAX_DURATION_S), "wind.shifts.dtwd_deg": (-180.0, 180.0),
+    "wind.shifts.dtws_kn": (-80.0, 80.0), "wind.shifts.rise_s": (0.0, 3600.0),
+    "current.speed_kn": (0.0, 10.0), "current.toward_deg": (-360.0, 360.0),
+    "initial.twa_deg": (-180.0, 180.0), "initial.heading_deg": (-360.0, 360.0),
+    "initial.speed_kn": (-10.0, 40.0), "initial.heel_deg": (-90.0, 90.0),
+    "initial.drift_deg": (-90.0, 90.0), "initial.yaw_rate_deg_s": (-60.0, 60.0),
+    "initial.rudder_deg": (-90.0, 90.0), "initial.flat": (0.0, 1.0), "initial.reef": (0.0, 1.0),
+    "initial.crew": (-1.0, 1.0), "initial.sheet": (0.0, 1.0), "initial.tab_deg": (-45.0, 45.0),
+    "initial.north_m": (-MAX_ABS, MAX_ABS), "initial.east_m": (-MAX_ABS, MAX_ABS),
+    "autopilot.kp": (0.0, 100.0), "autopilot.ki": (0.0, 100.0), "autopilot.kd": (0.0, 100.0),
+    "autopilot.turn_rate_deg_s": (0.0, 60.0), "autopilot.turn_accel_deg_s2": (0.0, 100.0),
+    "autopilot.twa_deg": (-180.0, 180.0), "autopilot.heading_deg": (-360.0, 360.0),
+    "trim.flat": (0.0, 1.0), "trim.reef": (0.0, 1.0), "trim.crew": (-1.0, 1.0),
+    "trim.tab_deg": (-45.0, 45.0), "prescribed.start_s": (0.0, MAX_DURATION_S),
+    "outputs.rate_hz": (0.0, 1000.0), "outputs.origin_lat_deg": (-90.0, 90.0),
+    "outputs.origin_lon_deg": (-180.0, 180.0), "dynamics.flog_cd": (0.0, 5.0),
+    "ensemble.members": (1, MAX_MEMBERS), "ensemble.seed": (0, 2**63 - 1),
+    "ensemble.tws_sd_pct": (0.0, 25.0), "ensemble.twd_sd_deg": (0.0, 90.0),
+    "ensemble.twa_sd_deg": (0.0, 45.0),
+    "gates.speed_recovered_pct": (0.0, 100.0), "gates.peak_heel_max_deg": (0.0, 180.0),
+    "gates.speed_hold_pct": (0.0, 100.0), "gates.heel_hold_deg": (0.0, 180.0),
+    "gates.turn_min_deg": (0.0, 360.0), "gates.turn_max_deg": (0.0, 360.0),
+    "manoeuvres.t_s": (0.0, MAX_DURATION_S), "manoeuvres.twa_deg": (-180.0, 180.0),
+    "manoeuvres.turn_rate_deg_s": (0.0, 60.0), "manoeuvres.heading_deg": (-360.0, 360.0),
+    "manoeuvres.release_awa_deg": (0.0, 180.0), "manoeuvres.rudder_deg": (-90.0, 90.0),
+    "manoeuvres.twa_low_deg": (0.0, 180.0), "manoeuvres.twa_high_deg": (0.0, 180.0),
+    "manoeuvres.cycles": (1, 1000), "manoeuvres.tab_deg": (-45.0, 45.0),
+    "manoeuvres.cant_deg": (-60.0, 60.0), "manoeuvres.flat": (0.0, 1.0),
+    "manoeuvres.reef": (0.0, 1.0), "manoeuvres.crew": (-1.0, 1.0),
+}
+"""Allowed range of every number with a physical meaning (units in the key's suffix)."""
+
+
+def _range_key(path: str) -> str:
+    """``manoeuvres[2].t_s`` -> ``manoeuvres.t_s``; ``wind.shifts[0].rise_s`` likewise."""
+    import re
+
+    return re.sub(r"\[\d+\]", "", path)
+
+
+_UNITS = (("_kn_per_s", " kn/s"), ("_deg_per_s", " deg/s"), ("_deg_s2", " deg/s^2"),
+          ("_deg_s", " deg/s"), ("_kn", " kn"), ("_deg", " deg"), ("_pct", " %"),
+          ("_hz", " Hz"), ("_s", " s"), ("_m", " m"))
+
+
+def _unit(path: str) -> str:
+    key = path.rsplit(".", 1)[-1]
+    return next((u for suffix, u in _UNITS if key.endswith(suffix)), "")
+
+
+def _finite(v: Any) -> bool:
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:  # an integer beyond 1e308
+        return False
 MANOEUVRE_COMMON = {"type", "t_s"}
 
 
@@ -104,6 +177,7 @@ def _check(path: str, value: Any, kind: Any, problems: list[str], file: str) -> 
         problems.append(f"{file}: {path} = {shown}: {what}")
 
     isnum = isinstance(value, int | float) and not isinstance(value, bool)
+    rng = RANGES.get(_range_key(path))
     if isinstance(kind, tuple):
         if value not in kind:
             err("allowed: " + ", ".join(repr(k) for k in kind))
@@ -118,31 +192,43 @@ def _check(path: str, value: Any, kind: Any, problems: list[str], file: str) -> 
             err("must be an integer")
         elif value < 0:
             err("must be at least 0")
+        elif rng is not None and not rng[0] <= value <= rng[1]:
+            err(f"must be an integer between {rng[0]:g} and {rng[1]:g}")
     elif kind in (NUM, POS, NONNEG):
-        if not isnum or not math.isfinite(float(value)):
+        lo, hi = rng if rng is not None else (-MAX_ABS, MAX_ABS)
+        if kind == NONNEG:
+            lo = max(lo, 0.0)
+        u = _unit(path)
+        if not isnum:
             err("must be a number")
+        elif not _finite(value):
+            err("must be a finite number" + (f" between {lo:g} and {hi:g}{u}" if rng else ""))
         elif kind == POS and value <= 0:
-            err("must be greater than 0")
+            err("must be greater than 0" + (f" and at most {hi:g}{u}" if rng else ""))
         elif kind == NONNEG and value < 0:
-            err("must be at least 0")
+            err("must be at least 0" + (f" and at most {hi:g}{u}" if rng else ""))
+        elif not lo <= value <= hi:
+            err(f"must be between {lo:g} and {hi:g}{u}")
     elif kind == NUM_OR_STR:
         if not (isnum or isinstance(value, str)):
             err("must be a number or a string")
     elif kind == PAIR:
         if not (isinstance(value, list) and len(value) == 2
-                and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)):
-            err("must be a list of two numbers")
+                and all(isinstance(v, int | float) and not isinstance(v, bool) and _finite(v)
+                        and abs(v) <= MAX_ABS for v in value)):
+            err("must be a list of two finite numbers")
     elif kind == PAIRS:
         ok = isinstance(value, list) and len(value) >= 1 and all(
             isinstance(p, list) and len(p) == 2
-            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in p)
+            and all(isinstance(v, int | float) and not isinstance(v, bool) and _finite(v)
+                    and abs(v) <= MAX_ABS for v in p)
             for p in value)
         if ok:
             ts = [p[0] for p in value]
             if any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
                 err("times (first numbers) must increase")
         else:
-            err("must be a list of [time_s, value] pairs")
+            err("must be a list of [time_s, value] pairs of finite numbers")
 
 
 def _unknown(path: str, key: str, allowed: Any, problems: list[str], file: str,
@@ -258,6 +344,44 @@ def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
         if len(given) != 1:
             problems.append(f"{file}: start.{end}_m / start.{end}_deg: give exactly one of them "
                             f"(the {end} end as [north_m, east_m] from the origin or [lat, lon])")
+    tr_ = data.get("ensemble", {}).get("turn_rate_deg_s")
+    if tr_ is not None and not 0 < tr_[0] <= tr_[1] <= 60.0:
+        problems.append(f"{file}: ensemble.turn_rate_deg_s = {tr_!r}: turn rates must lie in "
+                        "0 < lo <= hi <= 60 deg/s (the autopilot turns the way the manoeuvre "
+                        "says; a negative rate would turn the other way)")
+    ts_ = data.get("ensemble", {}).get("time_spread_s")
+    if ts_ is not None and dur is not None and not -dur <= ts_[0] <= ts_[1] <= dur:
+        problems.append(f"{file}: ensemble.time_spread_s = {ts_!r}: must lie within "
+                        f"-duration_s .. duration_s = {dur!r} s")
+    w = data.get("wind", {})
+    if "ramp_start_s" in w and "ramp_end_s" in w and w["ramp_end_s"] < w["ramp_start_s"]:
+        problems.append(f"{file}: wind.ramp_end_s = {w['ramp_end_s']!r}: must not be before "
+                        f"wind.ramp_start_s = {w['ramp_start_s']!r}")
+    if dur is not None and w.get("ramp_kn_per_s"):
+        start = w.get("ramp_start_s", 0.0)
+        end = min(w.get("ramp_end_s", dur), dur)
+        low = w.get("tws_kn", 12.0) + w["ramp_kn_per_s"] * max(end - start, 0.0)
+        if low < 0:
+            t0 = start - w.get("tws_kn", 12.0) / w["ramp_kn_per_s"]
+            problems.append(f"{file}: wind.ramp_kn_per_s = {w['ramp_kn_per_s']!r}: the wind "
+                            f"would fall to 0 kn at t = {t0:.1f} s and below it after "
+                            "(limit the ramp with wind.ramp_end_s)")
+    if dur is not None:
+        for k in ("prescribed",):
+            ps = data.get(k, {}).get("start_s") if isinstance(data.get(k), dict) else None
+            if ps is not None and ps > dur:
+                problems.append(f"{file}: {k}.start_s = {ps!r}: after the end of the run "
+                                f"(duration_s = {dur!r})")
+    for ti, row in enumerate(data.get("prescribed", {}).get("rudder_deg", []) or []):
+        if row[0] < 0 or abs(row[1]) > 90.0:
+            problems.append(f"{file}: prescribed.rudder_deg[{ti}] = {row!r}: times must be at "
+                            "least 0 s and angles within -90..90 deg")
+            break
+    sail = data.get("initial", {}).get("sail_set")
+    if isinstance(sail, float) and not sail.is_integer() or isinstance(sail, int | float) \
+            and not isinstance(sail, bool) and sail < 0:
+        problems.append(f"{file}: initial.sail_set = {sail!r}: a sail-set index 0, 1, 2 ... or "
+                        "a sail-set name ('main+jib'), or 'none'")
     tr = data.get("gates", {}).get("twa_range_deg")
     if tr is not None and not (0 <= tr[0] < tr[1] <= 180):
         problems.append(f"{file}: gates.twa_range_deg = {tr!r}: must be [lo, hi] with "
@@ -331,18 +455,10 @@ def resolve_boat_path(text: str, scenario_path: Path) -> Path:
 
 
 def load_scenario(path: str | Path) -> Scenario:
+    from yachtsim.forces.files import read_user_toml
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise UserError(f"{p}: no such scenario file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise UserError(f"{p}: cannot read the scenario file ({exc.__class__.__name__})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{p}: not valid TOML: {exc}") from None
-    return scenario_from_dict(data, p)
+    return scenario_from_dict(read_user_toml(p, "scenario file"), p)
 
 
 def scenario_from_dict(data: dict[str, Any], path: Path) -> Scenario:

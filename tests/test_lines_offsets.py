@@ -102,7 +102,8 @@ def test_writer_parser_round_trip_metric_and_imperial(tmp_path) -> None:
         np.testing.assert_allclose(a.z_m, b.z_m, atol=0.5 * FT100 + 1e-9)
     p = tmp_path / "x.off"
     p.write_text(text)
-    assert read_offsets(p).stations[1].npt == 5
+    with pytest.raises(UserError, match="at least 5 stations"):  # two stations are no hull
+        read_offsets(p)
 
 
 def test_writer_of_in_memory_hull_rounds_to_mm() -> None:

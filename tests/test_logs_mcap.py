@@ -288,7 +288,7 @@ def test_foreign_mcap_with_json_tf_and_protobuf_fix(tmp_path: Path) -> None:
 
 
 def test_reader_errors(tmp_path: Path) -> None:
-    with pytest.raises(LogFormatError, match="no such file"):
+    with pytest.raises(LogFormatError, match="no such log file"):
         read_run(tmp_path / "missing.mcap")
     bad = tmp_path / "bad.mcap"
     bad.write_text("not an mcap\n")

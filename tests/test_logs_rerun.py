@@ -298,8 +298,11 @@ def test_view_cli_polar_json_and_errors(tmp_path: Path, capsys, monkeypatch) -> 
                               "sail": [["J1", "A2"]]}))
     assert main(["view", str(pj)]) == 0  # no display: writes polar.rrd next to it
     assert (tmp_path / "polar.rrd").is_file()
-    assert main(["view", str(pj)]) == 2  # will not overwrite without --force
-    assert "already exists" in capsys.readouterr().err
+    before = (tmp_path / "polar.rrd").read_bytes()
+    assert main(["view", str(pj)]) == 0  # the recording is there: says where, keeps it
+    assert f"a rerun recording is already there: {tmp_path / 'polar.rrd'}" in \
+        capsys.readouterr().out
+    assert (tmp_path / "polar.rrd").read_bytes() == before
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(b"\x00" * 40)
     assert main(["view", str(bad), "--rerun", str(tmp_path / "o.rrd")]) == 2
@@ -310,7 +313,7 @@ def test_view_cli_polar_json_and_errors(tmp_path: Path, capsys, monkeypatch) -> 
     assert "no display for --spawn" in capsys.readouterr().out
     assert "/plots/speed/boat/stw" in _chunks(tmp_path / "one.rrd")
     assert main(["view", str(tmp_path / "none.mcap")]) == 2
-    assert "no such file" in capsys.readouterr().err
+    assert "no such log file" in capsys.readouterr().err
     assert not (tmp_path / "o.rrd").exists()
 
 

@@ -47,17 +47,20 @@ def _mutated(tmp_path: Path, src: Path, path: tuple, value) -> Path:
 
 # (boat file, field path, bad value, expected fragment); these divided by zero before.
 BAD_FIELDS = [
-    (YD41, ("rig", "isp_m"), 0.0, "rig.isp_m = 0.0: must be greater than 0 m"),
-    (YD41, ("rig", "tps_m"), 0.0, "rig.tps_m = 0.0: must be greater than 0 m"),
-    (ORC40, ("rig", "spl_m"), 0.0, "rig.spl_m = 0.0: must be greater than 0 m"),
-    (ORC40, ("spinnakers", 0, "sfl_m"), 0.0, "spinnakers[0].sfl_m = 0.0: must be greater than 0 m"),
-    (ORC40, ("spinnakers", 0, "slu_m"), 0.0, "spinnakers[0].slu_m = 0.0: must be greater than 0 m"),
-    (ORC40, ("mainsail", "mqw_m"), 0.0, "mainsail.mqw_m = 0.0: must be greater than 0 m"),
+    (YD41, ("rig", "isp_m"), 0.0, "rig.isp_m = 0.0: must be between 0.5 and 75 m"),
+    (YD41, ("rig", "tps_m"), 0.0, "rig.tps_m = 0.0: must be between 0.2 and 25 m"),
+    (ORC40, ("rig", "spl_m"), 0.0, "rig.spl_m = 0.0: must be between 0.2 and 25 m"),
+    (ORC40, ("spinnakers", 0, "sfl_m"), 0.0,
+     "spinnakers[0].sfl_m = 0.0: must be between 0.2 and 50 m"),
+    (ORC40, ("spinnakers", 0, "slu_m"), 0.0,
+     "spinnakers[0].slu_m = 0.0: must be between 0.5 and 80 m"),
+    (ORC40, ("mainsail", "mqw_m"), 0.0,
+     "mainsail.mqw_m = 0.0: must be greater than 0 and at most 25 m"),
     (ORC40, ("flying_headsails", 0, "hlp_m"), 0.0,
-     "flying_headsails[0].hlp_m = 0.0: must be greater than 0 m"),
-    (YD41, ("hull", "amax_m2"), 1e9, "hull.amax_m2 = 1000000000.0: must be at most hull.bwl_m x "
+     "flying_headsails[0].hlp_m = 0.0: must be between 0.1 and 50 m"),
+    (YD41, ("hull", "amax_m2"), 2.0, "hull.amax_m2 = 2.0: must be at most hull.bwl_m x "
      "hull.tc_m = 1.272 m^2 (midship coefficient Cm <= 1)"),
-    (YD41, ("hull", "volume_m3"), 13.0, "hull.volume_m3 = 13.0: must be at most hull.amax_m2 x "
+    (YD41, ("hull", "volume_m3"), 12.53, "hull.volume_m3 = 12.53: must be at most hull.amax_m2 x "
      "hull.lwl_m = 12.51 m^3 (prismatic coefficient Cp <= 1)"),
 ]
 
@@ -233,8 +236,8 @@ def test_boat_with_offsets_names_the_boat_field(tmp_path, capsys) -> None:
     for old, new, expected in [
         ("mass_kg = 7840.0", "mass_kg = 100000.0",
          f"mass.mass_kg = 100000 kg: no waterline found {HINT}"),
-        ("mass_kg = 7840.0", "mass_kg = 7840.0\nlcg_m = 99.0",
-         "mass.lcg_m = 99: must lie on the hull, -1.279 .. 10.911 m aft of FP"),
+        ("mass_kg = 7840.0", "mass_kg = 7840.0\nlcg_m = 30.0",
+         "mass.lcg_m = 30: must lie on the hull, -1.279 .. 10.911 m aft of FP"),
     ]:
         assert old in src
         f = tmp_path / "boats" / "b.toml"

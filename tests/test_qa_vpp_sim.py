@@ -29,7 +29,7 @@ def _one_line(capsys) -> str:
 
 # (id, replace this in tack.toml, by this, expected message fragment)
 SCENARIOS = [
-    ("dt 5 s", "dt_s = 0.02", "dt_s = 5", "dt_s = 5: must be at most 0.2 s"),
+    ("dt 5 s", "dt_s = 0.02", "dt_s = 5", "dt_s = 5: must be between 0.0001 and 0.2 s"),
     ("dt 0", "dt_s = 0.02", "dt_s = 0", "dt_s = 0: must be greater than 0"),
     ("negative duration", "duration_s = 120.0", "duration_s = -5",
      "duration_s = -5: must be greater than 0"),
@@ -47,7 +47,7 @@ SCENARIOS = [
     ("unknown sail set", 'sail_set = "main+jib"', 'sail_set = "main+genoa"',
      "initial.sail_set = 'main+genoa': allowed:"),
     ("ensemble of 0", "seed = 1", "seed = 1\n[ensemble]\nmembers = 0",
-     "ensemble.members = 0: must be at least 1"),
+     "ensemble.members = 0: must be an integer between 1 and 100000"),
     ("unknown key", "seed = 1", "seed = 1\nfoo = 3", "foo = 3: unknown key"),
     ("missing boat", f'boat = "{YD41}"', 'boat = "nothere.toml"',
      "boat = 'nothere.toml': no such boat file"),

@@ -36,13 +36,32 @@ def _default(f: dataclasses.Field) -> str:
     return "required"
 
 
+def _num(v: float) -> str:
+    return f"{v:g}".replace("e+0", "e").replace("e+", "e")
+
+
+def allowed_text(meta: dict) -> str:
+    """The allowed values of a field: ``2 .. 40``, ``> 0 .. 5e5``, ``>= 0``, or the choices."""
+    if meta.get("choices"):
+        return ", ".join(f"`{c}`" for c in meta["choices"])
+    lo, hi = meta.get("min"), meta.get("max")
+    if lo is not None and hi is not None:
+        return (f"> {_num(lo)} .. {_num(hi)}" if meta.get("min_exclusive")
+                else f"{_num(lo)} .. {_num(hi)}")
+    if lo is not None:
+        return (">" if meta.get("min_exclusive") else ">=") + f" {_num(lo)}"
+    if hi is not None:
+        return f"<= {_num(hi)}"
+    return ""
+
+
 def field_tables() -> str:
     """Markdown tables, one per TOML table, of every field: unit, default, meaning, range."""
     out: list[str] = []
     for cls, key in TABLES:
         out += [f"## `{key}` ({cls.__name__})", ""]
         out += [(cls.__doc__ or "").strip().split("\n\n")[0].replace("\n", " "), ""]
-        out += ["| field | unit | default | meaning |", "|---|---|---|---|"]
+        out += ["| field | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
         for f in dataclasses.fields(cls):
             meta = f.metadata
             if f.name == "source_file":
@@ -51,18 +70,10 @@ def field_tables() -> str:
                 many = f.default == ()
                 d = "none" if (f.default is None or many) else "defaults"
                 what = "an array of tables" if many else "a table"
-                out.append(f"| `{f.name}` | | {d} | {what} (see its section) |")
+                out.append(f"| `{f.name}` | | {d} | | {what} (see its section) |")
                 continue
-            rng = []
-            if meta.get("min") is not None:
-                rng.append((">" if meta.get("min_exclusive") else ">=") + f" {meta['min']:g}")
-            if meta.get("max") is not None:
-                rng.append(f"<= {meta['max']:g}")
-            r = f" ({', '.join(rng)})" if rng else ""
-            allowed = (" Allowed: " + ", ".join(meta["choices"]) + ".") if meta.get("choices") \
-                else ""
             out.append(f"| `{f.name}` | {meta.get('unit', '')} | {_default(f)} | "
-                       f"{meta.get('doc', '')}{r}.{allowed} |")
+                       f"{allowed_text(meta)} | {meta.get('doc', '')}. |")
         out.append("")
     return "\n".join(out)
 

@@ -12,15 +12,31 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import tomllib
+import reprlib
 import types
 import typing
+import warnings
 from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.boat import model
-from yachtsim.forces.errors import UserError
-from yachtsim.forces.files import read_user_text
+from yachtsim.forces.errors import InputWarning, UserError
+from yachtsim.forces.files import read_user_toml
+
+_REPR = reprlib.Repr()  # keyword arguments only from Python 3.12
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxstring, _REPR.maxother = 2, 4, 40, 40
+
+
+def shown_value(value: Any) -> str:
+    """A value as an error message shows it: short, whatever its size or depth."""
+    if isinstance(value, dict):
+        return "{...}"
+    if isinstance(value, float) or isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, int) and abs(value) >= 10**18:
+        return f"an integer of {len(str(abs(value)))} digits"
+    shown = _REPR.repr(value)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
 
 _HINTS: dict[type, dict[str, Any]] = {}
 
@@ -60,10 +76,7 @@ class _Ctx:
         self.problems: list[str] = []
 
     def error(self, path: str, value: Any, allowed: str) -> None:
-        shown = repr(value) if not isinstance(value, dict) else "{...}"
-        if len(shown) > 60:
-            shown = shown[:57] + "..."
-        self.problems.append(f"{self.file}: {path} = {shown}: {allowed}")
+        self.problems.append(f"{self.file}: {path} = {shown_value(value)}: {allowed}")
 
 
 def _convert(ctx: _Ctx, path: str, value: Any, tp: Any, meta: dict[str, Any]) -> Any:
@@ -104,14 +117,23 @@ def _convert(ctx: _Ctx, path: str, value: Any, tp: Any, meta: dict[str, Any]) ->
         if isinstance(value, bool) or not isinstance(value, int | float):
             ctx.error(path, value, "must be a number")
             return None
-        value = float(value)
-        if not math.isfinite(value):
-            ctx.error(path, value, "must be a finite number")
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond 1e308
+            number = math.inf
+        if not math.isfinite(number):
+            ctx.error(path, value, "must be a finite number" + _range_text(meta, ", "))
             return None
-        return _check_range(ctx, path, value, meta)
+        return _check_range(ctx, path, number, meta)
     if tp is str:
         if not isinstance(value, str):
             ctx.error(path, value, "must be a string")
+            return None
+        if len(value) > meta.get("max_len", 200):
+            ctx.error(path, value, f"must be at most {meta.get('max_len', 200)} characters")
+            return None
+        if not all(c.isprintable() or c in "\n\t" for c in value):
+            ctx.error(path, value, "must be printable text (no control characters)")
             return None
         choices = meta.get("choices")
         if choices and value not in choices:
@@ -121,24 +143,27 @@ def _convert(ctx: _Ctx, path: str, value: Any, tp: Any, meta: dict[str, Any]) ->
     raise TypeError(f"unsupported field type {tp!r} at {path}")  # a model defect
 
 
-def _check_range(ctx: _Ctx, path: str, value: float, meta: dict[str, Any]) -> float | None:
+def _range_text(meta: dict[str, Any], lead: str = "") -> str:
+    """'between 2 and 40 m' (or 'greater than 0 m', 'at most 5 m'); '' without a range."""
     lo, hi = meta.get("min"), meta.get("max")
     unit = meta.get("unit") or ""
-    unit_txt = f" {unit}" if unit and unit not in ("deg, m",) else ""
+    u = f" {unit}" if unit and unit not in ("deg, m",) else ""
+    if lo is not None and hi is not None:
+        if meta.get("min_exclusive"):
+            return f"{lead}greater than {lo:g} and at most {hi:g}{u}"
+        return f"{lead}between {lo:g} and {hi:g}{u}"
     if lo is not None:
-        bad = value <= lo if meta.get("min_exclusive") else value < lo
-        if bad:
-            rel = "greater than" if meta.get("min_exclusive") else "at least"
-            rng = f"must be {rel} {lo:g}{unit_txt}"
-            if hi is not None:
-                rng += f" and at most {hi:g}{unit_txt}"
-            ctx.error(path, value, rng)
-            return None
-    if hi is not None and value > hi:
-        rng = f"must be at most {hi:g}{unit_txt}"
-        if lo is not None:
-            rng = f"must be between {lo:g} and {hi:g}{unit_txt}"
-        ctx.error(path, value, rng)
+        return f"{lead}{'greater than' if meta.get('min_exclusive') else 'at least'} {lo:g}{u}"
+    if hi is not None:
+        return f"{lead}at most {hi:g}{u}"
+    return ""
+
+
+def _check_range(ctx: _Ctx, path: str, value: float, meta: dict[str, Any]) -> float | None:
+    lo, hi = meta.get("min"), meta.get("max")
+    low = lo is not None and (value <= lo if meta.get("min_exclusive") else value < lo)
+    if low or (hi is not None and value > hi):
+        ctx.error(path, value, "must be " + _range_text(meta))
         return None
     return value
 
@@ -186,18 +211,17 @@ def boat_from_dict(data: dict[str, Any], source: str = "<boat>") -> model.Boat:
     if ctx.problems:
         raise UserError(*ctx.problems)
     assert boat is not None
+    from yachtsim.forces.boat.validate import warnings_for
+
+    for w in warnings_for(boat, source):
+        warnings.warn(InputWarning(w), stacklevel=2)
     return dataclasses.replace(boat, source_file=source)
 
 
 def load_boat(path: str | Path) -> model.Boat:
     """Read a boat TOML file. Errors: :class:`UserError`, one line per problem."""
     p = Path(path)
-    text = read_user_text(p, "boat file", ".toml", content="UTF-8 TOML")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{p}: not valid TOML: {exc}") from None
-    return boat_from_dict(data, str(p))
+    return boat_from_dict(read_user_toml(p, "boat file"), str(p))
 
 
 def boat_to_dict(boat: model.Boat) -> dict[str, Any]:

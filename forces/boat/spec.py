@@ -23,13 +23,14 @@ def param(
     max: float | None = None,
     min_exclusive: bool = False,
     choices: tuple[str, ...] | None = None,
+    max_len: int = 200,
     default_factory: Any = _MISSING,
 ) -> Any:
     """A dataclass field with its unit, meaning and allowed range.
 
     ``min``/``max`` bound numeric values (inclusive unless ``min_exclusive``); ``choices``
-    lists the allowed strings. ``None`` as a default means "derived by the model" (the
-    docstring of the field says how).
+    lists the allowed strings; ``max_len`` caps the length of a string (printable text only).
+    ``None`` as a default means "derived by the model" (the docstring of the field says how).
     """
     meta = {
         "doc": doc,
@@ -38,6 +39,7 @@ def param(
         "max": max,
         "min_exclusive": min_exclusive,
         "choices": choices,
+        "max_len": max_len,
     }
     if default_factory is not _MISSING:
         return dataclasses.field(default_factory=default_factory, metadata=meta)

@@ -18,7 +18,12 @@ from the file's arbitrary waterline.
 Fields are read comma-separated (whitespace-separated if a line has no comma), not by column,
 so files with shifted columns are accepted; the writer produces the column layout of the doc.
 A malformed file raises :class:`forces.errors.UserError` with one line naming the file, the
-line number and what was expected.
+line number and what was expected. A well-formed file must also describe a hull
+(:func:`check_hull`): an LOA of 2 to 45 m, at least :data:`MIN_STATIONS` stations at distinct
+X spanning at least 30 % of it, points listed from the keel up, half-breadths that are not all
+zero, and no negative half-breadth below -0.3 ft except at poke-through points (PTC 2, 8-11);
+the hull must be at least 0.2 m wide and 0.1 m deep (a file in the wrong units is refused, not
+processed into a 12 mm yacht).
 """
 
 from __future__ import annotations
@@ -34,6 +39,8 @@ MM = 1e-3
 FT100 = 0.3048 / 100.0
 MAX_STATIONS = 180
 MAX_POINTS = 180
+MIN_STATIONS = 5
+LOA_RANGE_M = (2.0, 45.0)
 POKE_CODES = frozenset({2, 8, 9, 10, 11})
 POKE_Y_M = -0.3 * 0.3048  # "a Y of less than -0.3 feet" is a poke-through
 
@@ -169,8 +176,12 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
                      "'HH:MM:SS, DD/MM/YY, MEAS#, MACH, ...'", line1)
     try:
         mach = int(float(f1[3]))
-    except ValueError:
-        raise r.fail(lineno, "a number for MACH (field 4 of header line 1)", line1) from None
+    except (ValueError, OverflowError):  # inf, nan, 1e400
+        raise r.fail(lineno, "a number for MACH (field 4 of header line 1; an integer, 1 "
+                     "metric, 0 or -1 imperial)", line1) from None
+    if abs(mach) > 10**6:
+        raise r.fail(lineno, "a number for MACH (field 4 of header line 1; an integer, 1 "
+                     "metric, 0 or -1 imperial)", line1)
     l2, _, v2 = r.numbers("header line 2: 4 numbers (SFFPs, SFFPp, FFPVs, FFPVp, or -99, ...)",
                           4, 4)
     _, _, v3 = r.numbers("header line 3: 4 numbers (SAFPs, SAFPp, FAPVs, FAPVp)", 4, 4)
@@ -251,11 +262,56 @@ def parse_offsets(text: str, name: str = "<offsets>") -> OffsetsFile:
     )
 
 
+def check_hull(off: OffsetsFile, name: str | None = None) -> None:
+    """Refuse a well-formed file that does not describe a hull (see the module docstring)."""
+    name = name or off.source or "<offsets>"
+    stations, loa_m = list(off.stations), off.loa_m
+
+    def fail(st: Station | None, what: str) -> UserError:
+        where = f":{st.line}" if st is not None and st.line else ""
+        sta = f" (station {st.number} at X = {st.x_m:.3f} m)" if st is not None else ""
+        return UserError(f"{name}{where}: {what}{sta}")
+
+    if not LOA_RANGE_M[0] <= loa_m <= LOA_RANGE_M[1]:
+        raise fail(None, f"LOA = {loa_m:.4g} m (header line 4, field 2): must be "
+                   f"{LOA_RANGE_M[0]:g} to {LOA_RANGE_M[1]:g} m (metric files are in mm, "
+                   "imperial in hundredths of feet)")
+    xs = sorted({round(s.x_m, 6) for s in stations})
+    if len(xs) < MIN_STATIONS:
+        raise fail(None, f"{len(xs)} distinct station position(s): a hull needs at least "
+                   f"{MIN_STATIONS} stations at different X")
+    if xs[-1] - xs[0] < 0.3 * loa_m:
+        raise fail(None, f"the stations span {xs[-1] - xs[0]:.3f} m, less than 30 % of LOA = "
+                   f"{loa_m:.3f} m")
+    for st in stations:
+        if st.npt >= 2 and st.z_m[0] > st.z_m[-1]:
+            raise fail(st, "points listed from the top down: list each station's points from "
+                       "the keel (lowest Z) up to the sheer")
+        poke = np.isin(st.ptc, list(POKE_CODES))
+        bad = (st.y_m < POKE_Y_M) & ~poke
+        if bad.any():
+            j = int(np.argmax(bad))
+            raise fail(st, f"point {j + 1}: Y = {st.y_m[j]:.3f} m: half-breadths are at least "
+                       "0 (-0.3 ft at most at a measuring point; only poke-through points, "
+                       "PTC 2 and 8-11, lie further inside)")
+    ys = np.concatenate([s.y_m for s in stations])
+    zs = np.concatenate([s.z_m for s in stations])
+    if not (ys > 0).any():
+        raise fail(None, "every half-breadth Y is 0 or negative: no hull")
+    beam, depth = 2.0 * float(ys.max()), float(zs.max() - zs.min())
+    if beam < 0.2 or depth < 0.1 or beam > 12.0:
+        raise fail(None, f"the hull is {beam:.4g} m wide and {depth:.4g} m deep for LOA = "
+                   f"{loa_m:.3f} m: check the units (metric files are in mm, MACH > 0; "
+                   "imperial in hundredths of feet)")
+
+
 def read_offsets(path: str | Path) -> OffsetsFile:
     """Read an offsets file; errors name the file and line."""
     p = Path(path)
     text = read_user_text(p, "offsets file", ".off", encoding="latin-1")
-    return parse_offsets(text, str(p))
+    off = parse_offsets(text, str(p))
+    check_hull(off)
+    return off
 
 
 def format_offsets(off: OffsetsFile, units: str | None = None) -> str:
@@ -288,16 +344,10 @@ def format_offsets(off: OffsetsFile, units: str | None = None) -> str:
 
 def write_offsets(off: OffsetsFile, path: str | Path, units: str | None = None) -> Path:
     """Write ``off`` to ``path`` (atomic rename; the caller checks overwriting)."""
-    import os
-    import tempfile
+    from yachtsim.forces.files import write_atomic
 
-    p = Path(path)
     text = format_offsets(off, units)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".part", dir=p.parent or ".")
-    with os.fdopen(fd, "w", encoding="latin-1") as fh:
-        fh.write(text)
-    os.replace(tmp, p)
-    return p
+    return write_atomic(path, lambda tmp: tmp.write_bytes(text.encode("latin-1")))
 
 
 def with_stations(off: OffsetsFile, stations: list[Station]) -> OffsetsFile:

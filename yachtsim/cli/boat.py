@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from yachtsim.cli.shipped import boat_arg
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("boat", help="boat files: validate and summarise",
@@ -14,7 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         description="Validate a boat file (one line per problem, exit 2) and "
                         "print the derived quantities: rated sail areas, displacement, LSM, BTR, "
                         "crew weight.")
-    c.add_argument("file", metavar="FILE", help="boat TOML file")
+    c.add_argument("file", metavar="FILE", type=boat_arg,
+                   help="boat TOML file, or a shipped boat by name (`yachtsim boats`)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=run_check)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from yachtsim.cli.shipped import boat_arg
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -12,8 +14,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Solve the ORC certificate grid (orc mode) and print a text certificate "
         "laid out like ORC Tables 8.1-8.3: velocities, time allowances, selected courses, "
         "single-number options, GPH, triple numbers, CDL.")
-    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
-    p.add_argument("--mode", choices=("orc", "balanced"), default="orc")
+    p.add_argument("boat", metavar="BOAT", type=boat_arg,
+                   help="boat TOML file, or a shipped boat by name (`yachtsim boats`)")
+    p.add_argument("--mode", choices=("orc", "balanced"), default="orc",
+                   help="orc (default, as ORC certificates): drive = drag and heeling = righting "
+                   "moment (ORC 3.1); balanced: also sway and yaw (solves leeway and rudder)")
     p.add_argument("-o", "--output", metavar="FILE.txt", help="write the certificate to a file")
     p.add_argument("--json", action="store_true",
                    help="print {polar, handicap} as one JSON object")

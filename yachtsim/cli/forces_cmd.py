@@ -13,13 +13,16 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from yachtsim.cli.shipped import boat_arg
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("forces", help="force breakdown of the aero and hydro models at one state",
                        description="Print every aerodynamic and hydrodynamic force component "
                        "(ORC chapters 5-6), the righting moment (ORC 4.4) and the residuals of "
                        "the two ORC equilibrium equations at one state.")
-    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
+    p.add_argument("boat", metavar="BOAT", type=boat_arg,
+                   help="boat TOML file, or a shipped boat by name (`yachtsim boats`)")
     p.add_argument("--tws-kn", type=float, required=True, help="true wind speed at 10 m, kn")
     p.add_argument("--twa-deg", type=float, required=True, help="true wind angle, deg")
     p.add_argument("--speed-kn", type=float, required=True, help="boat speed, kn")

@@ -3,7 +3,7 @@
     yachtsim hydrostatics FILE.off [--boat BOAT.toml]
         [--freeboard-fwd-m X --freeboard-aft-m X | --displacement-kg X | --waterline-z-m X]
         [--lcg-m X] [--vcg-m X] [--json]
-    yachtsim hydrostatics --generate BOAT.toml --output OUT.off [--density N] [--force]
+    yachtsim hydrostatics --generate BOAT.toml --output OUT.off [--station-density N] [--force]
 
 Flotation: measured freeboards (an ORC measurement: measurement trim, then the ORC sailing
 trim), a target displacement (sailing trim, level in the file axes unless --lcg-m), or a
@@ -17,6 +17,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from yachtsim.cli.shipped import boat_arg
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("hydrostatics", help="lines processing of an ORC offsets file",
@@ -24,7 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "displacement, LSMs, B, T, BTR, MHSD, areas, GZ table (ORC VPP ch. 4). "
                        "Or --generate a parametric offsets file from a boat's main dimensions.")
     p.add_argument("file", metavar="FILE.off", nargs="?", help="offsets file")
-    p.add_argument("--boat", metavar="BOAT.toml", help="boat file: rig and sails (sail weights), "
+    p.add_argument("--boat", metavar="BOAT.toml", type=boat_arg,
+                   help="boat file (or a shipped boat by name): rig and sails (sail weights), "
                    "VCG, flotation from its mass")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--displacement-kg", type=float, help="sailing-trim displacement")
@@ -38,11 +41,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "(free trim); default: level in the file axes")
     p.add_argument("--vcg-m", type=float, help="height of G above the flotation waterline")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--generate", metavar="BOAT.toml", help="write the parametric hull of this "
-                   "boat's main dimensions as an offsets file (needs --output)")
+    p.add_argument("--generate", metavar="BOAT.toml", type=boat_arg,
+                   help="write the parametric hull of this boat's main dimensions (a boat file, "
+                   "or a shipped boat by name) as an offsets file (needs --output)")
     p.add_argument("--output", "-o", metavar="OUT.off", help="output file for --generate")
-    p.add_argument("--density", type=int, default=1, help="--generate: station density "
-                   "(1: ORC spacing plus appendage stations; 2: twice as many)")
+    p.add_argument("--station-density", type=int, default=None, metavar="N",
+                   help="--generate: stations per ORC station spacing, 1..8 (1, the default: "
+                   "ORC spacing plus appendage stations; 2: twice as many)")
+    p.add_argument("--density", type=int, default=None, dest="density_deprecated",
+                   metavar="N", help="deprecated: the old name of --station-density")
     p.add_argument("--force", action="store_true", help="overwrite an existing output file")
     p.set_defaults(func=run)
 
@@ -55,15 +62,26 @@ def _generate(args: argparse.Namespace) -> int:
 
     if not args.output:
         raise UserError("--generate: --output OUT.off is required")
-    if args.density < 1 or args.density > 8:
-        raise UserError(f"--density = {args.density}: must be 1..8")
+    density = args.station_density
+    if args.density_deprecated is not None:
+        import warnings
+
+        from yachtsim.forces.errors import InputWarning
+
+        warnings.warn(InputWarning("--density is deprecated (it is the station density, not "
+                                   "the water density): use --station-density"), stacklevel=2)
+        if density is None:
+            density = args.density_deprecated
+    density = 1 if density is None else density
+    if density < 1 or density > 8:
+        raise UserError(f"--station-density = {density}: must be 1..8")
     from yachtsim.forces.lines.parametric import parametric_offsets
 
     boat = load_boat(args.generate)
     if not str(args.output).lower().endswith(".off"):
         raise UserError(f"--output = {args.output}: the offsets file must end in .off")
     out = check_output_path(args.output, args.force)
-    off, _hull, notes = parametric_offsets(boat, args.density)
+    off, _hull, notes = parametric_offsets(boat, density)
     write_text_atomic(out, format_offsets(off))
     print(f"wrote {out}: {len(off.stations)} stations from the main dimensions of {boat.name}")
     for n in notes:
@@ -89,6 +107,9 @@ def run(args: argparse.Namespace) -> int:
         v = getattr(args, name)
         if v is not None and v <= 0:
             raise UserError(f"--{name.replace('_', '-')} = {v:g}: must be greater than 0")
+    if args.vcg_m is not None and abs(args.vcg_m) > 20.0:  # NaN: checked with the flotation
+        raise UserError(f"--vcg-m = {args.vcg_m:g}: must be between -20 and 20 m (height of G "
+                        "above the flotation waterline)")
     import numpy as np
 
     from yachtsim.forces.lines.lpp import Flotation, process

@@ -7,6 +7,7 @@ import sys
 from typing import Any
 
 from yachtsim.cli.common import float_list
+from yachtsim.cli.shipped import boat_arg
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,11 +18,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         "REEF and the crew position; print a table, or write JSON / CSV / .pol / a text "
         "certificate. Points that do not converge are flagged in every output (null / nc / "
         "empty cell) and make the exit status 1.")
-    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
+    p.add_argument("boat", metavar="BOAT", type=boat_arg,
+                   help="boat TOML file, or a shipped boat by name (`yachtsim boats`)")
     p.add_argument("--tws-kn", type=float_list, default=None, metavar="LIST",
-                   help="true wind speeds in knots (default 6,8,10,12,14,16,20)")
+                   help="true wind speeds in knots, comma-separated (default "
+                   "6,8,10,12,14,16,20)")
     p.add_argument("--twa-deg", type=float_list, default=None, metavar="LIST",
-                   help="true wind angles in degrees (default 52,60,75,90,110,120,135,150)")
+                   help="true wind angles in degrees, comma-separated (default "
+                   "52,60,75,90,110,120,135,150)")
     p.add_argument("--mode", choices=("orc", "balanced"), default="orc",
                    help="orc: drive=drag and heeling=righting moment (ORC 3.1); balanced: also "
                    "sway and yaw (solves leeway and rudder angle)")
@@ -35,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rerun", metavar="FILE.rrd", help="write a rerun recording of the polar")
     p.add_argument("--vmc", type=float_list, default=None, metavar="LIST",
                    help="also compute the VMC (ORC 7.2.1) to marks at these course angles off "
-                   "the true wind (deg), per TWS, from the splined polar")
+                   "the true wind (deg, comma-separated), per TWS, from the splined polar")
     p.add_argument("--check-optimality", action="store_true",
                    help="also perturb FLAT/REEF/crew at every optimum and report the gain")
     p.add_argument("--json", action="store_true", help="print the polar as one JSON object")
@@ -81,6 +85,13 @@ def run(args: argparse.Namespace) -> int:
     outs = [x for x in (args.output, args.orc_data, args.plot, args.crossover, args.rerun) if x]
     for o in outs:  # fail before solving
         check_output_path(o, args.force)
+    from yachtsim.cli.common import check_list_range, warn_if_radians
+
+    if args.twa_deg:  # the ranges of --tws-kn / --twa-deg are checked by solve_polar
+        warn_if_radians(args.twa_deg, "--twa-deg")
+    if args.vmc:
+        check_list_range(args.vmc, "--vmc", 0.0, 180.0, "deg")
+        warn_if_radians(args.vmc, "--vmc")
     boat = load_boat(args.boat)
     tws = args.tws_kn or DEFAULT_TWS_KN
     twa = args.twa_deg or DEFAULT_TWA_DEG
@@ -111,10 +122,12 @@ def run(args: argparse.Namespace) -> int:
         crossover_png(p, args.crossover)
     if args.rerun:
         from yachtsim.cli.view import polar_record
+        from yachtsim.logs.outputs import check_rrd, oserror_writes
         from yachtsim.logs.rerun_view import save_polar_rrd
 
         rows = polar_record(p)
-        write_atomic(args.rerun, lambda tmp: save_polar_rrd(tmp, rows))
+        write_atomic(args.rerun, oserror_writes(lambda tmp: save_polar_rrd(tmp, rows)),
+                     verify=check_rrd)
     if args.json:
         print_json(p.to_json_dict())
     elif not args.output:

@@ -8,6 +8,8 @@ import math
 from pathlib import Path
 from typing import Any
 
+from yachtsim.cli.shipped import boat_arg
+
 WHAT_HELP = ("keep-heading | keep-rudder | tack | gybe | twa:DEG (|DEG| on the current tack; "
              "twa:+DEG / twa:-DEG name the side) | SCENARIO.toml")
 
@@ -25,8 +27,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--mapping", metavar="MAP.toml",
                    help="CSV column mapping (default: a built-in one matching the header; "
                    "see logs/imports/formats/tallinn.toml)")
-    p.add_argument("--boat", metavar="BOAT.toml",
-                   help="boat file for the simulation (default scenarios/boats/yd41.toml)")
+    p.add_argument("--boat", metavar="BOAT.toml", type=boat_arg,
+                   help="boat file for the simulation, or a shipped boat by name (default "
+                   "yd41)")
     p.add_argument("-o", "--output", metavar="FILE.mcap", help="write the run log (MCAP)")
     p.add_argument("--rerun", metavar="FILE.rrd", help="write a rerun recording")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -276,7 +279,9 @@ def run(args: argparse.Namespace) -> int:
                       origin_lat_deg=origin[0], origin_lon_deg=origin[1], metadata=meta,
                       overwrite=True)
 
-        write_atomic(args.output, _w)
+        from yachtsim.logs.outputs import check_mcap, oserror_writes
+
+        write_atomic(args.output, oserror_writes(_w), verify=check_mcap)
         result["output"] = args.output
     if args.rerun:
         from yachtsim.logs.rerun_view import save_run_rrd
@@ -286,7 +291,9 @@ def run(args: argparse.Namespace) -> int:
                          origin_lon_deg=origin[1], start_epoch_ns=start_ns,
                          recording_id="yachtsim-replay")
 
-        write_atomic(args.rerun, _r)
+        from yachtsim.logs.outputs import check_rrd, oserror_writes
+
+        write_atomic(args.rerun, oserror_writes(_r), verify=check_rrd)
         result["rerun"] = args.rerun
     if args.json:
         print_json(result)

@@ -7,6 +7,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from yachtsim.cli.shipped import scenario_arg
+
+DEFAULT_MAX_STEPS = 10_000_000
+"""Default limit on integration steps x members: about an hour of computing for one boat
+(:data:`STEP_S` per step; 55 h of sailing at dt 0.02 s); `--max-steps` raises it."""
+STEP_S = 4e-4
+"""Computing time of one step of one boat (YD-41, full force model; benchmarks/sim.py)."""
+MEMBER_STEP_S = 3.5e-5
+"""Extra computing time per ensemble member and step (1000 members: ~1450 boat-s per s)."""
+NOTE_WALL_S = 30.0
+MIN_REALTIME = 0.01
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser(
@@ -16,16 +28,24 @@ def register(sub: Any) -> None:
         "and time lost against sailing on at polar speed) and the quality gates; exit status "
         "1 when a gate fails. The log goes to -o FILE.mcap (default "
         "runs/<scenario>-<UTC time>.mcap).")
-    p.add_argument("scenario", help="scenario TOML file")
+    p.add_argument("scenario", type=scenario_arg,
+                   help="scenario TOML file, or the name of a shipped scenario (`yachtsim "
+                   "scenarios` lists them; a path that exists wins)")
     p.add_argument("-o", "--output", metavar="FILE.mcap", help="MCAP log file")
     p.add_argument("--rerun", metavar="FILE.rrd", help="also write a rerun recording")
     p.add_argument("--spawn", action="store_true",
                    help="show the run live in a rerun viewer (never blocks the simulation; "
                    "without a display the viewer is skipped)")
     p.add_argument("--realtime", metavar="FACTOR", type=float, default=None,
-                   help="pace the run at FACTOR x real time (default: as fast as possible)")
+                   help=f"pace the run at FACTOR x real time, at least {MIN_REALTIME:g} "
+                   "(default: as fast as possible)")
     p.add_argument("--dt", metavar="S", type=float, default=None,
-                   help="integration step in seconds, at most 0.2 (default: the scenario's, 0.02)")
+                   help="integration step in seconds, 0.0001 to 0.2 (default: the scenario's, "
+                   "0.02)")
+    p.add_argument("--max-steps", metavar="N", type=int, default=DEFAULT_MAX_STEPS,
+                   help="refuse a run of more than N integration steps x members (default "
+                   f"{DEFAULT_MAX_STEPS:,}, about an hour of computing); long runs print "
+                   "their estimated wall time first")
     p.add_argument("--controller", choices=("autopilot", "prescribed", "none"), default=None,
                    help="override the scenario's controller")
     p.add_argument("--members", metavar="N", type=int, default=None,
@@ -37,17 +57,84 @@ def register(sub: Any) -> None:
 
 
 def _default_log_path(name: str) -> Path:
+    """``runs/<name>-<UTC time>.mcap``. The log is placed exclusively at the end of the run
+    (``yachtsim.files.place``): two runs started in the same second keep both logs (the
+    second gets ``-1``), whatever the order they finish in."""
     import datetime as _dt
+    import re
+
+    from yachtsim.forces.errors import UserError
 
     stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
     d = Path("runs")
-    d.mkdir(exist_ok=True)
-    p = d / f"{name}-{stamp}.mcap"
+    if d.exists() and not d.is_dir():
+        raise UserError(f"{d}: is a file; the default log folder runs/ must be a folder "
+                        "(or give -o FILE.mcap)")
+    try:
+        d.mkdir(exist_ok=True)
+    except OSError as exc:
+        from yachtsim.forces.files import output_error
+
+        raise output_error(d / "x.mcap", exc) from None
+    safe = re.sub(r"[^A-Za-z0-9._+-]+", "_", name).strip("._") or "run"
+    p = d / f"{safe[:80]}-{stamp}.mcap"
     i = 1
-    while p.exists():  # never overwrite: two runs in the same second get -1, -2 ...
-        p = d / f"{name}-{stamp}-{i}.mcap"
+    while p.exists():
+        p = d / f"{safe[:80]}-{stamp}-{i}.mcap"
         i += 1
     return p
+
+
+def _wall_estimate_s(steps: int, members: int, realtime: float | None,
+                     duration_s: float) -> float:
+    """Computing (or paced) wall time of a run: about STEP_S + members x MEMBER_STEP_S per
+    step, or duration / realtime when paced (whichever is longer)."""
+    compute = steps * (STEP_S + max(members - 1, 0) * MEMBER_STEP_S)
+    return max(compute, duration_s / realtime) if realtime else compute
+
+
+def _duration_text(s: float) -> str:
+    if s < 90:
+        return f"{s:.0f} s"
+    if s < 5400:
+        return f"{s / 60:.0f} min"
+    if s < 2 * 86400:
+        return f"{s / 3600:.1f} h"
+    return f"{s / 86400:.0f} days"
+
+
+def _check_size(scn, args) -> None:
+    """Refuse runs beyond --max-steps; print the estimated wall time of long ones."""
+    from yachtsim.forces.errors import UserError
+
+    dt = args.dt if args.dt is not None else scn.dt_s
+    members = args.members if args.members is not None else \
+        int(scn.section("ensemble").get("members", 1) or 1)
+    steps = int(min(scn.duration_s / dt, 1e18))
+    total = steps * members
+    wall = _wall_estimate_s(steps, members, args.realtime, scn.duration_s)
+    if total > args.max_steps:
+        raise UserError(f"{scn.path}: {total:.3g} integration steps (duration_s "
+                        f"{scn.duration_s:g} s / dt {dt:g} s x {members} member(s)) exceed "
+                        f"--max-steps {args.max_steps:,} (estimated {_duration_text(wall)} of "
+                        "computing); shorten the run, take a larger dt, or raise --max-steps")
+    if wall > NOTE_WALL_S and not args.json:
+        print(f"yachtsim: note: estimated wall time {_duration_text(wall)} ({steps:,} steps "
+              f"x {members} member(s){f', paced at x{args.realtime:g}' if args.realtime else ''})",
+              file=sys.stderr)
+
+
+def _note_stale_parts(folder: Path) -> None:
+    """Say where partial logs of killed runs are, and how to recover them."""
+    from yachtsim import files
+
+    for part in files.stale_parts(folder, ".mcap"):
+        target = files.part_target(part)
+        final = target[0] if target else part.with_suffix(".mcap")
+        print(f"yachtsim: note: {part}: a partial log left by a run that was killed "
+              f"(process {target[1] if target else '?'}); make a log of it with `yachtsim "
+              f"recover {part} -o {final.with_name(final.stem + '-recovered.mcap')}`",
+              file=sys.stderr)
 
 
 def _progress_printer(enabled: bool, dt_s: float = 0.0):
@@ -89,39 +176,71 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.sim.api import setup_scenario
     from yachtsim.sim.gates import gate_values_json
     from yachtsim.sim.logging import RunLog
-    from yachtsim.sim.scenario import load_scenario
+    from yachtsim.sim.scenario import MAX_MEMBERS, load_scenario
 
-    if args.dt is not None and not (0.0 < args.dt <= 0.2):
+    if args.dt is not None and not (1e-4 <= args.dt <= 0.2):
         # the YD-41 tack diverges at 0.3 s (RK4 on the roll / sway modes), works at 0.25 s
-        raise UserError(f"--dt = {args.dt}: must be greater than 0 and at most 0.2 s")
-    if args.realtime is not None and not (0.0 < args.realtime < float("inf")):
-        raise UserError(f"--realtime = {args.realtime}: must be a number greater than 0")
-    if args.members is not None and args.members < 1:
-        raise UserError(f"--members = {args.members}: must be at least 1")
+        raise UserError(f"--dt = {args.dt}: must be between 0.0001 and 0.2 s")
+    if args.realtime is not None and not (MIN_REALTIME <= args.realtime < float("inf")):
+        raise UserError(f"--realtime = {args.realtime}: must be a number of at least "
+                        f"{MIN_REALTIME:g} (x real time)")
+    if args.members is not None and not 1 <= args.members <= MAX_MEMBERS:
+        raise UserError(f"--members = {args.members}: must be between 1 and {MAX_MEMBERS:,}")
+    if args.max_steps < 1:
+        raise UserError(f"--max-steps = {args.max_steps}: must be at least 1")
     scn = load_scenario(args.scenario)
+    _check_size(scn, args)
+    inputs = [args.scenario, str(scn.boat_path)]
+    presc = scn.section("prescribed").get("log")
+    if isinstance(presc, str):
+        inputs.append(str(presc if Path(presc).is_absolute() else scn.path.parent / presc))
     check_distinct_outputs({"-o": None if args.no_log else args.output, "--rerun": args.rerun},
-                           [args.scenario, str(scn.boat_path)], {"--rerun": ".rrd"})
+                           inputs, {"--rerun": ".rrd"})
     out_path = None
     if not args.no_log:
-        out_path = check_output_path(args.output, args.force) if args.output else \
+        out_path = check_output_path(args.output, args.force, inputs) if args.output else \
             _default_log_path(scn.name)
         if out_path.suffix.lower() != ".mcap":
             raise UserError(f"{out_path}: -o must name an .mcap file")
-    rrd_path = check_output_path(args.rerun, args.force) if args.rerun else None
+        _note_stale_parts(out_path.parent if str(out_path.parent) else Path("."))
+    rrd_path = check_output_path(args.rerun, args.force, inputs) if args.rerun else None
     setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members)
     progress = _progress_printer(not args.json and sys.stderr.isatty(), setup.sim.dt_s)
-    log = RunLog(setup, out_path, rrd_path, spawn=args.spawn) \
-        if (out_path or rrd_path or args.spawn) else None
+    if args.spawn:
+        from yachtsim.logs.rerun_view import has_display
+
+        if not has_display():
+            print("yachtsim: note: --spawn: no display (DISPLAY and WAYLAND_DISPLAY are not "
+                  "set), the live viewer was skipped", file=sys.stderr)
+            args.spawn = False
+    log = RunLog(setup, out_path, rrd_path, spawn=args.spawn,
+                 exclusive=not args.force) if (out_path or rrd_path or args.spawn) else None
     try:
         from yachtsim.sim.api import execute
 
         result = execute(setup, realtime=args.realtime, progress=progress,
                          on_sample=log.sample if log else None)
-    finally:
+    except KeyboardInterrupt:  # Ctrl-C, SIGTERM, SIGHUP: keep what was simulated
         if progress is not None:
             progress.done()
         if log is not None:
-            log.close()
+            log.close(interrupted=True)
+            for what, path in (("log", log.mcap_path), ("rerun", log.rrd_path)):
+                if path is not None and (what == "log" or args.rerun):
+                    print(f"yachtsim: {what} {path} holds the run up to t = "
+                          f"{log.last_t_s or 0.0:.1f} s (interrupted)", file=sys.stderr)
+        raise
+    except BaseException:
+        if progress is not None:
+            progress.done()
+        if log is not None:
+            log.discard()
+        raise
+    if progress is not None:
+        progress.done()
+    if log is not None:
+        log.close()
+        out_path, rrd_path = log.mcap_path, log.rrd_path
     summ = result.summary
     gates = result.gates
     n = setup.sim.n

@@ -10,6 +10,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from yachtsim.cli.shipped import boat_arg
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sails", help="sail inventory: rated areas, CEs, coefficient sets",
@@ -17,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "aero model rates it: rated areas, centre-of-effort heights, roach, "
                        "fractionality, overlap, the coefficient set of each sail, the sail "
                        "sets, and rig-configuration warnings.")
-    p.add_argument("boat", metavar="BOAT", help="boat TOML file")
+    p.add_argument("boat", metavar="BOAT", type=boat_arg,
+                   help="boat TOML file, or a shipped boat by name (`yachtsim boats`)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

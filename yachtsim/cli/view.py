@@ -31,10 +31,11 @@ def _load_polar(path: Path) -> dict[str, Any] | None:
     import json
 
     from yachtsim.forces.errors import UserError
+    from yachtsim.forces.files import read_user_text
 
     try:
-        data = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        data = json.loads(read_user_text(path, "polar file", ".json"))
+    except (json.JSONDecodeError, RecursionError) as exc:
         raise UserError(f"{path}: not a readable polar JSON ({exc.__class__.__name__})") from None
     if isinstance(data, dict) and isinstance(data.get("polar"), dict):
         data = data["polar"]
@@ -84,12 +85,14 @@ def _polar_for_view(path: Path) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import check_output_path, print_json, write_atomic
     from yachtsim.forces.errors import UserError
+    from yachtsim.forces.files import check_user_input
+    from yachtsim.logs.outputs import check_rrd, oserror_writes
 
     src = Path(args.file)
     if src.is_dir():
         raise UserError(f"{src}: is a folder; give a run log (.mcap) or a polar (.json)")
-    if not src.is_file():
-        raise UserError(f"{src}: no such file")
+    check_user_input(src, "log file" if src.suffix.lower() != ".json" else "polar file",
+                     ".mcap or .json")
     from yachtsim.logs import rerun_view as rv
 
     is_polar = src.suffix.lower() == ".json"
@@ -105,7 +108,16 @@ def run(args: argparse.Namespace) -> int:
     elif not display:  # nowhere to show it: the .rrd goes next to the input
         if src.with_suffix(".rrd").resolve() == src.resolve():
             raise UserError(f"{src}: the recording would replace the input; give --rerun OUT.rrd")
-        out = check_output_path(src.with_suffix(".rrd"), args.force)
+        beside = src.with_suffix(".rrd")
+        if beside.is_file() and not args.force:  # e.g. written by `yachtsim run --rerun`
+            if args.json:
+                print_json({"file": str(src), "rrd": str(beside), "existing": True,
+                            "viewer": False})
+            else:
+                print(f"{src}: a rerun recording is already there: {beside} (open it with "
+                      f"`rerun {beside}`; --force writes it again, --rerun OUT.rrd elsewhere)")
+            return 0
+        out = check_output_path(beside, args.force)
     spawn = bool(display and (args.spawn or out is None))
 
     if is_polar:
@@ -152,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
             rv.close_recording(rec)
 
     if out is not None:
-        write_atomic(out, write)
+        write_atomic(out, oserror_writes(write), verify=check_rrd)
         summary["rrd"] = str(out)
     spawned = False
     if spawn:
@@ -168,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
             if out is None and src.with_suffix(".rrd").resolve() != src.resolve():
                 # the viewer did not start: keep the result in a file
                 out = check_output_path(src.with_suffix(".rrd"), args.force)
-                write_atomic(out, write)
+                write_atomic(out, oserror_writes(write), verify=check_rrd)
                 summary["rrd"] = str(out)
     summary["viewer"] = spawned
     if args.json:
