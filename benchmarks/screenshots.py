@@ -39,16 +39,17 @@ class Shot:
     t_s: float | None = None  # time cursor (sim_time); None: leave it
     view: str | None = None  # a view's name (prefix); None: the whole layout
     tab: str | None = None  # bring this tab (container name) to the front first
+    maximize: bool = False  # the view fills the viewer (a larger picture of it)
 
 
 TACK_SHOTS: tuple[Shot, ...] = (
     Shot("tack-0s.png", 0.0),
     Shot("tack-34s-mid-tack.png", 34.0),
     Shot("tack-60s-after.png", 60.0),
-    Shot("boat-3d-0s.png", 0.0, "3-D"),
-    Shot("boat-3d-34s.png", 34.0, "3-D"),
-    Shot("boat-3d-60s.png", 60.0, "3-D"),
-    Shot("tactical-120s.png", 120.0, "Tactical"),
+    Shot("boat-3d-0s.png", 0.0, "3-D", maximize=True),
+    Shot("boat-3d-34s.png", 34.0, "3-D", maximize=True),
+    Shot("boat-3d-60s.png", 60.0, "3-D", maximize=True),
+    Shot("tactical-120s.png", 120.0, "Tactical", maximize=True),
     Shot("forces-40s.png", 40.0, tab="Forces"),
 )
 POLAR_SHOTS: tuple[Shot, ...] = (Shot("polar.png"),)
@@ -134,6 +135,17 @@ def show_tab(client: Any, name: str) -> None:
     client.set_blueprint(bp, of="recording")
 
 
+def maximize(client: Any, view_id: Any) -> None:
+    """Let one view fill the viewer (None: back to the layout)."""
+    bp = client.get_blueprint().blueprint
+    vp = bp.setdefault("/viewport", {}).setdefault("ViewportBlueprint", {})
+    if view_id is None:
+        vp.pop("maximized", None)
+    else:
+        vp["maximized"] = str(view_id)
+    client.set_blueprint(bp, of="recording")
+
+
 def shoot(client: Any, rrd: Path, shots: Sequence[Shot], out: Path,
           settle_s: float = 1.0) -> list[Path]:
     """Open ``rrd`` and save each shot (time cursor, view or whole layout) under ``out``."""
@@ -153,8 +165,13 @@ def shoot(client: Any, rrd: Path, shots: Sequence[Shot], out: Path,
             if vid is None:
                 raise RuntimeError(f"{rrd}: no view named {shot.view}...; views: "
                                    f"{sorted(views)}")
+            if shot.maximize:
+                maximize(client, vid)
+                time.sleep(settle_s)
         path = (out / shot.file).resolve()
         client.save_screenshot(str(path), vid)
+        if shot.maximize:
+            maximize(client, None)
         written.append(path)
     client.close("all")
     return written

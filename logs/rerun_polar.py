@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -95,43 +96,53 @@ def _curves(polar: Mapping[str, Any], tws: np.ndarray, twa: np.ndarray,
     return out
 
 
-def log_polar(rec: Any, polar: Mapping[str, Any]) -> None:
-    """Log a polar (see the module text) into an open recording."""
-    import rerun as rr
+@dataclass(frozen=True)
+class _Chart:
+    """What the three charts share: the checked table, the curves and the axes' extent."""
 
+    tws: np.ndarray
+    twa: np.ndarray
+    spd: np.ndarray
+    sails: list
+    curves: list[tuple[np.ndarray, np.ndarray]]
+    ring_kn: float  # speed ring step
+    r_max: float  # outer ring
+    x0: float  # TWA axis of the speed-vs-TWA chart
+    x1: float
+
+
+def _chart(polar: Mapping[str, Any]) -> _Chart:
     tws, twa, spd, sails = polar_arrays(polar)
-    n = len(tws)
     curves = _curves(polar, tws, twa, spd)
-    opt = {k: _per_tws(polar, f"{k}", n) for k in ("beat_angle_deg", "beat_speed_kn",
-                                                     "run_angle_deg", "run_speed_kn")}
     finite = [s for _, s in curves if s.size] + [spd[np.isfinite(spd)]]
     v_max = max([float(np.max(s)) for s in finite if s.size] or [1.0])
+    ring = chart2d.nice_step(v_max, RINGS)
+    a_all = np.concatenate([c[0] for c in curves if c[0].size] + [twa])
+    x0 = 10.0 * math.floor(min(float(np.min(a_all)), 180.0) / 10.0)
+    x1 = 10.0 * math.ceil(max(float(np.max(a_all)), x0 + 10.0) / 10.0)
+    return _Chart(tws, twa, spd, sails, curves, ring, ring * math.ceil(v_max / ring), x0, x1)
+
+
+def log_polar(rec: Any, polar: Mapping[str, Any]) -> None:
+    """Log a polar (see the module text) into an open recording."""
+    c = _chart(polar)
+    n = len(c.tws)
+    opt = {k: _per_tws(polar, k, n) for k in ("beat_angle_deg", "beat_speed_kn",
+                                              "run_angle_deg", "run_speed_kn")}
     cols = [tws_colour(i, n) for i in range(n)]
-    names = [f"tws_{w:g}kn" for w in tws]
+    r_max = c.r_max
 
     # --- polar diagram (wind from the top of the view, starboard half)
     base = "polar/diagram"
-    ring = chart2d.nice_step(v_max, RINGS)
-    r_max = ring * math.ceil(v_max / ring)
-    chart2d.polar_grid(rec, f"{base}/grid", r_max, ring_step=ring)
+    chart2d.polar_grid(rec, f"{base}/grid", r_max, ring_step=c.ring_kn)
 
     def xy(a_deg: np.ndarray, s: np.ndarray) -> np.ndarray:
         a = np.radians(a_deg)
         return np.stack([s * np.sin(a), -s * np.cos(a)], -1)
 
-    for i in range(n):
-        a, s = curves[i]
-        if a.size > 1:
-            rec.log(f"{base}/{names[i]}/curve", rr.LineStrips2D(
-                [xy(a, s)], colors=[cols[i]], radii=rr.Radius.ui_points(1.6)), static=True)
-        ok = np.isfinite(spd[i])
-        if ok.any():
-            rec.log(f"{base}/{names[i]}/points", rr.Points2D(
-                xy(twa[ok], spd[i][ok]), colors=[cols[i]], radii=rr.Radius.ui_points(3.5)),
-                static=True)
-        _log_optima(rec, f"{base}/{names[i]}/optima", opt, i, cols[i], xy)
+    _log_curves(rec, base, c, opt, cols, xy)
     chart2d.legend(rec, f"{base}/legend", (-0.42 * r_max, -0.95 * r_max),
-                   [f"TWS {w:g} kn" for w in tws], cols, dy=0.08 * r_max)
+                   [f"TWS {w:g} kn" for w in c.tws], cols, dy=0.08 * r_max)
     chart2d.label_points(rec, f"{base}/key", [[-0.42 * r_max, (-0.95 + 0.08 * (n + 0.6)) * r_max],
                                              [-0.42 * r_max, (-0.95 + 0.08 * (n + 1.4)) * r_max]],
                          ["small dot: computed point", "large dot: beat / run VMG optimum"])
@@ -139,9 +150,7 @@ def log_polar(rec: Any, polar: Mapping[str, Any]) -> None:
 
     # --- speed vs TWA (x: TWA deg, y: speed kn)
     base = "polar/speed_vs_twa"
-    a_all = np.concatenate([c[0] for c in curves if c[0].size] + [twa])
-    x0 = 10.0 * math.floor(min(float(np.min(a_all)), 180.0) / 10.0)
-    x1 = 10.0 * math.ceil(max(float(np.max(a_all)), x0 + 10.0) / 10.0)
+    x0, x1 = c.x0, c.x1
     ysc = SPEED_VS_TWA_ASPECT * (x1 - x0) / r_max
     chart2d.cartesian_axes(rec, f"{base}/axes", (x0, x1), (0.0, r_max), x_unit="°", y_unit="kn",
                            y_scale=ysc, x_ticks=chart2d.ticks(x0, x1, 8),
@@ -150,22 +159,31 @@ def log_polar(rec: Any, polar: Mapping[str, Any]) -> None:
     def xy2(a_deg: np.ndarray, s: np.ndarray) -> np.ndarray:
         return np.stack([np.asarray(a_deg, float), -np.asarray(s, float) * ysc], -1)
 
-    for i in range(n):
-        a, s = curves[i]
-        if a.size > 1:
-            rec.log(f"{base}/{names[i]}/curve", rr.LineStrips2D(
-                [xy2(a, s)], colors=[cols[i]], radii=rr.Radius.ui_points(1.6)), static=True)
-        ok = np.isfinite(spd[i])
-        if ok.any():
-            rec.log(f"{base}/{names[i]}/points", rr.Points2D(
-                xy2(twa[ok], spd[i][ok]), colors=[cols[i]], radii=rr.Radius.ui_points(3.5)),
-                static=True)
-        _log_optima(rec, f"{base}/{names[i]}/optima", opt, i, cols[i], xy2)
+    _log_curves(rec, base, c, opt, cols, xy2)
     chart2d.legend(rec, f"{base}/legend", (x1 + 0.04 * (x1 - x0), -r_max * ysc),
-                   [f"TWS {w:g} kn" for w in tws], cols, dy=0.075 * r_max * ysc)
+                   [f"TWS {w:g} kn" for w in c.tws], cols, dy=0.075 * r_max * ysc)
 
-    if sails:
-        _log_crossover(rec, tws, twa, spd, sails)
+    if c.sails:
+        _log_crossover(rec, c.tws, c.twa, c.spd, c.sails)
+
+
+def _log_curves(rec: Any, base: str, c: _Chart, opt: Mapping[str, np.ndarray],
+                cols: Sequence[list[int]], xy: Any) -> None:
+    """Per TWS: the curve, the computed points and the optima, placed by ``xy(angle, speed)``."""
+    import rerun as rr
+
+    for i, w in enumerate(c.tws):
+        path = f"{base}/tws_{w:g}kn"
+        a, s = c.curves[i]
+        if a.size > 1:
+            rec.log(f"{path}/curve", rr.LineStrips2D(
+                [xy(a, s)], colors=[cols[i]], radii=rr.Radius.ui_points(1.6)), static=True)
+        ok = np.isfinite(c.spd[i])
+        if ok.any():
+            rec.log(f"{path}/points", rr.Points2D(
+                xy(c.twa[ok], c.spd[i][ok]), colors=[cols[i]], radii=rr.Radius.ui_points(3.5)),
+                static=True)
+        _log_optima(rec, f"{path}/optima", opt, i, cols[i], xy)
 
 
 def _log_optima(rec: Any, path: str, opt: Mapping[str, np.ndarray], i: int, col: list[int],
@@ -229,21 +247,14 @@ def polar_bounds(polar: Mapping[str, Any] | None) -> dict[str, tuple[tuple[float
     """2-D view bounds ((x0, x1), (y0, y1)) per chart, so legends and labels are in view."""
     if polar is None:
         return {}
-    tws, twa, spd, sails = polar_arrays(polar)
-    curves = _curves(polar, tws, twa, spd)
-    finite = [s for _, s in curves if s.size] + [spd[np.isfinite(spd)]]
-    v_max = max([float(np.max(s)) for s in finite if s.size] or [1.0])
-    step = chart2d.nice_step(v_max, RINGS)
-    r = step * math.ceil(v_max / step)
-    a_all = np.concatenate([c[0] for c in curves if c[0].size] + [twa])
-    x0 = 10.0 * math.floor(min(float(np.min(a_all)), 180.0) / 10.0)
-    x1 = 10.0 * math.ceil(max(float(np.max(a_all)), x0 + 10.0) / 10.0)
+    c = _chart(polar)
+    r, x0, x1 = c.r_max, c.x0, c.x1
     h = SPEED_VS_TWA_ASPECT * (x1 - x0)
     out = {"diagram": ((-0.6 * r, 1.2 * r), (-1.2 * r, 1.15 * r)),
            "speed_vs_twa": ((x0 - 0.12 * (x1 - x0), x1 + 0.25 * (x1 - x0)),
                             (-1.1 * h, 0.2 * h))}
-    if sails:
-        out["crossover"] = ((-2.0, len(twa) + 3.0), (-len(tws) - 0.5, 2.2))
+    if c.sails:
+        out["crossover"] = ((-2.0, len(c.twa) + 3.0), (-len(c.tws) - 0.5, 2.2))
     return out
 
 

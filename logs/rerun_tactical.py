@@ -25,6 +25,20 @@ MARK_RGBA = [255, 210, 0, 255]
 LAYLINE_RGBA = [255, 210, 0, 150]
 
 
+def start_line_course(pin: Sequence[float], committee: Sequence[float], *,
+                      latlon_origin: tuple[float, float] | None = None) -> dict[str, Any]:
+    """A ``course`` with the start line between the pin and committee-boat ends, given as
+    (north_m, east_m) or, with ``latlon_origin``, as (lat_deg, lon_deg) (WGS-84 about it)."""
+    ends = [tuple(float(x) for x in pin), tuple(float(x) for x in committee)]
+    if latlon_origin is not None:
+        from yachtsim.logs.frames import geodetic_to_ned
+
+        n, e, _d = geodetic_to_ned([ends[0][0], ends[1][0]], [ends[0][1], ends[1][1]],
+                                   [0.0, 0.0], latlon_origin[0], latlon_origin[1], 0.0)
+        ends = [(float(n[0]), float(e[0])), (float(n[1]), float(e[1]))]
+    return {"start_line": (ends[0], ends[1])}
+
+
 def true_wind(tracks: Mapping[str, Mapping[str, np.ndarray]]) -> tuple[float, float] | None:
     """Median (TWD deg, TWS kn) over the tracks: ``wind.twd_deg``, else heading + TWA."""
     twd, tws = [], []
@@ -103,12 +117,23 @@ def tactical_box(tracks: Mapping[str, Mapping[str, np.ndarray]], *,
     return float(n0 - pad), float(n1 + pad), float(e0 - pad), float(e1 + pad)
 
 
+def map_zoom(box: tuple[float, float, float, float], lat_deg: float,
+             width_px: float = 250.0) -> float:
+    """Web-map zoom level at which the box spans about ``width_px`` pixels (256-px tiles: a
+    tile covers 40 075 016 m x cos(lat) / 2^zoom); 250 px leaves room in the default
+    layout's map, whose centre rerun chooses."""
+    size = max(box[1] - box[0], box[3] - box[2], 50.0)
+    m_per_px = size / width_px
+    z = math.log2(40_075_016.0 * math.cos(math.radians(lat_deg)) / (256.0 * m_per_px))
+    return float(min(max(round(z * 4.0) / 4.0, 2.0), 19.0))
+
+
 def tactical_bounds(box: tuple[float, float, float, float]
                     ) -> tuple[tuple[float, float], tuple[float, float]]:
     """The 2-D view's (x, y) ranges for a `tactical_box`, its axis labels included."""
     n0, n1, e0, e1 = box
-    m = 0.12 * max(n1 - n0, e1 - e0)
-    return (e0 - m, e1 + 0.6 * m), (-n1 - 0.5 * m, -n0 + m)
+    m = 0.12 * max(n1 - n0, e1 - e0)  # room for the tick labels and axis titles
+    return (e0 - m, e1 + 0.8 * m), (-n1 - 1.1 * m, -n0 + 1.4 * m)
 
 
 def log_tactical_static(rec: Any, tracks: Mapping[str, Mapping[str, np.ndarray]], *,
@@ -154,7 +179,7 @@ def log_tactical_static(rec: Any, tracks: Mapping[str, Mapping[str, np.ndarray]]
             start = np.array([first[1][0], first[2][0]])
             w = np.array([-u[1], u[0]])
             proj = (allp - start) @ u
-            step = chart2d.nice_step(max(float(proj.max() - proj.min()), 20.0), 6)
+            step = chart2d.nice_step(size, 6)  # rungs as far apart as the grid lines
             ks = np.arange(math.floor(proj.min() / step) - 1, math.ceil(proj.max() / step) + 2)
             rungs, labs, lab_pts = [], [], []
             for k in ks:
@@ -162,7 +187,9 @@ def log_tactical_static(rec: Any, tracks: Mapping[str, Mapping[str, np.ndarray]]
                 if seg is None:
                     continue
                 rungs.append(_screen(seg))
-                labs.append(f"{k * step:+g} m upwind")
+                d = k * step
+                labs.append("start" if d == 0 else (f"+{d:g} m upwind" if d > 0
+                                                    else f"{-d:g} m downwind"))
                 lab_pts.append(_screen(seg[1])[0])
             if rungs:
                 rec.log("tactical/ladder", rr.LineStrips2D(rungs, colors=[LADDER_RGBA],
@@ -177,7 +204,7 @@ def log_tactical_static(rec: Any, tracks: Mapping[str, Mapping[str, np.ndarray]]
             [_screen(np.stack([n, e], -1))], colors=[col], radii=rr.Radius.ui_points(1.5),
             labels=[b] if boat_labels else None), static=True)
         dur = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-        tick = chart2d.nice_step(dur, 10) if dur > 0 else 0.0
+        tick = chart2d.nice_step(dur, 6) if dur > 0 else 0.0
         if tick > 0:
             tt = np.arange(math.ceil(t[0] / tick) * tick, t[-1] + 1e-9, tick)
             tn, te = np.interp(tt, t, n), np.interp(tt, t, e)

@@ -32,6 +32,7 @@ from yachtsim.logs.rerun_polar import log_polar, polar_arrays, polar_blueprint, 
 from yachtsim.logs.rerun_tactical import (
     log_tactical_columns,
     log_tactical_static,
+    map_zoom,
     tactical_bounds,
     tactical_box,
     true_wind,
@@ -73,7 +74,7 @@ class Plot:
 SAILING_PLOTS: tuple[Plot, ...] = (
     Plot("speed", "Speed [kn], STW − = astern",
          (Series("stw", "STW", "speed_kn"), Series("sog", "SOG", "sog_kn"),
-          Series("vmg", "VMG", "vmg_kn"))),
+          Series("vmg", "|VMG| up/downwind", "vmg_kn"))),
     Plot("heel", "Heel [deg], + = stbd down", (Series("heel", "heel", "heel_deg"),)),
     Plot("angles", "TWA, AWA [deg], + = stbd tack",
          (Series("twa", "TWA", "twa_deg"), Series("awa", "AWA", "awa_deg"))),
@@ -90,6 +91,7 @@ SAILING_PLOTS: tuple[Plot, ...] = (
           Series("sheet", "sheet", "controls.sheet"))),
 )
 UNWRAPPED = ("heading_deg", "cog_deg")
+MAGNITUDE = ("vmg_kn",)  # plotted without sign: downwind VMG would halve the speed axis
 # in a tab of their own: six plots in the Sailing tab leave each tall enough for its y axis to
 # be labelled every 10 deg
 WIND_TRIM_PLOTS = ("wind_speed", "trim")
@@ -154,7 +156,8 @@ def run_blueprint(boats: Sequence[str] = ("boat",), *,
                   time_range_s: tuple[float, float] | None = None,
                   force_names: Sequence[str] | None = None,
                   live_window_s: float = LIVE_WINDOW_S,
-                  tactical_box_m: tuple[float, float, float, float] | None = None) -> Any:
+                  tactical_box_m: tuple[float, float, float, float] | None = None,
+                  map_zoom_level: float = 15.0) -> Any:
     """The default layout of a run or a live view.
 
     Left: the 3-D view chasing the first boat (origin ``/world/follow/<boat>/chase``: an eye
@@ -163,7 +166,8 @@ def run_blueprint(boats: Sequence[str] = ("boat",), *,
     heading), wind speeds and sail trim, the forces and moments on the six body axes (one view
     each: N or N m), and the force model's other values by unit. Time
     series show ``time_range_s`` (the whole run) or, live, the last minute;
-    the tactical view shows ``tactical_box_m`` (n0, n1, e0, e1) when given, else fits its data.
+    the tactical view shows ``tactical_box_m`` (n0, n1, e0, e1) when given, else fits its data;
+    the map opens at ``map_zoom_level`` (15: about 500 m across).
     """
     import rerun.blueprint as rrb
 
@@ -206,7 +210,7 @@ def run_blueprint(boats: Sequence[str] = ("boat",), *,
         rrb.Horizontal(
             rrb.Vertical(view3d,
                          rrb.Horizontal(tactical, rrb.MapView(name="Map", origin="/geo",
-                                                              zoom=15.0)),
+                                                              zoom=map_zoom_level)),
                          row_shares=[3, 2]),
             rrb.Tabs(*tabs, active_tab=0),
             column_shares=[3, 2]),
@@ -397,6 +401,8 @@ def log_columns(rec: Any, boat: str, track: Mapping[str, Any], *,
             group = s.field.split(".", 1)[0] if "." in s.field else None
             t = group_time(track, group)
             y = np.asarray(track[s.field], float)
+            if s.field in MAGNITUDE:
+                y = np.abs(y)
             if s.field in UNWRAPPED:  # COG starts on the heading's turn
                 near = None if s.field == "heading_deg" else carry.get("heading_deg_first")
                 y = _unwrap_deg(y, carry.get(s.field), near)
@@ -529,8 +535,10 @@ def run_blueprint_for(tracks: Mapping[str, Mapping[str, Any]], *,
     for tr in tracks.values():
         names += [n for n in group_fields(tr, "forces") if n not in names]
     tracks = {b: {k: np.asarray(v) for k, v in tr.items()} for b, tr in tracks.items()}
+    box = tactical_box(tracks, origin=origin, course=course)
+    zoom = 15.0 if box is None else map_zoom(box, origin[0])
     return run_blueprint(list(tracks), time_range_s=_time_range(tracks), force_names=names,
-                         tactical_box_m=tactical_box(tracks, origin=origin, course=course))
+                         tactical_box_m=box, map_zoom_level=zoom)
 
 
 class LiveView:

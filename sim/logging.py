@@ -108,6 +108,19 @@ def scene_meshes(meshes: list[Any], sets: tuple[str, ...], sim: Any) -> list[Any
     return [m for m in meshes if m.extra.get("kind") != "sail" or m.name in up]
 
 
+def scenario_course(setup, origin_deg: tuple[float, float]) -> dict[str, Any] | None:
+    """The scenario's start line (``[start]`` pin / committee ends, in metres or degrees) as
+    a ``course`` for the tactical view; None without one."""
+    from yachtsim.logs.rerun_tactical import start_line_course
+
+    st = setup.scenario.section("start")
+    if all(f"{e}_m" in st for e in ("pin", "committee")):
+        return start_line_course(st["pin_m"], st["committee_m"])
+    if all(f"{e}_deg" in st for e in ("pin", "committee")):
+        return start_line_course(st["pin_deg"], st["committee_deg"], latlon_origin=origin_deg)
+    return None
+
+
 def sheet_angles_rad(awa_deg: float, sheet: float = 1.0) -> tuple[float, float, float]:
     """(boom, headsail, spinnaker) angles for the views: sheeted to leeward at about half the
     apparent wind angle less 15 deg when trimmed (``sheet`` 1), weathervaning along the
@@ -187,7 +200,8 @@ class RunLog:
 
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
-                                 start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup))
+                                 start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup),
+                                 course=scenario_course(setup, self.origin))
 
     def _guarded(self, fn, *args, **kwargs) -> None:
         """Call a writer method; a write error (a full disk) ends the run with one line."""
@@ -289,7 +303,8 @@ class RunLog:
                 oserror_writes(lambda p: save_run_rrd(
                     p, tracks, meshes={n: self.meshes for n in self.names},
                     origin_lat_deg=self.origin[0], origin_lon_deg=self.origin[1],
-                    sail_sets=sail_sets(self.setup)))(tmp)
+                    sail_sets=sail_sets(self.setup),
+                    course=scenario_course(self.setup, self.origin)))(tmp)
             except OSError as exc:
                 tmp.unlink(missing_ok=True)
                 raise output_error(self.rrd_path, exc) from None

@@ -12,6 +12,8 @@ import pytest
 
 rr = pytest.importorskip("rerun")
 
+from rrd_read import chunks as _chunks  # noqa: E402
+from rrd_read import column  # noqa: E402
 from yachtsim.logs import chart2d  # noqa: E402
 from yachtsim.logs.rerun_polar import polar_blueprint, polar_bounds, save_polar_rrd  # noqa: E402
 from yachtsim.logs.rerun_tactical import beat_angle_deg, true_wind  # noqa: E402
@@ -32,20 +34,9 @@ POLAR = {"tws_kn": [6, 10, 16], "twa_deg": [45, 60, 90, 120, 150],
                                 [6 + 0.01 * k for k in range(54)], []]}}
 
 
-def _chunks(path: Path) -> dict[str, list]:
-    store = rr.chunk.RrdReader(str(path)).stream().collect()
-    out: dict[str, list] = {}
-    for ch in store.stream():
-        out.setdefault(ch.entity_path, []).append(ch)
-    return out
-
-
-def _static(chunks: list, name: str) -> list:
-    for ch in chunks:
-        rb = ch.to_record_batch()
-        if name in rb.schema.names:
-            return rb.column(rb.schema.names.index(name)).to_pylist()[0]
-    raise KeyError(name)
+def _static(entity_chunks: list, name: str) -> list:
+    """The first static value of component ``name``."""
+    return column(entity_chunks, name, static=True)[0]
 
 
 @pytest.fixture(scope="module")
@@ -181,7 +172,7 @@ def test_tactical_view_ladder_marks_laylines_and_start_line(tmp_path: Path) -> N
     p = save_run_rrd(tmp_path / "t.rrd", {"boat": tr}, course=course)
     ents = _chunks(p)
     labels = _static(ents["/tactical/ladder/labels"], "Points2D:labels")
-    assert "+0 m upwind" in labels and "+100 m upwind" in labels
+    assert "start" in labels and "+100 m upwind" in labels
     for rung in _static(ents["/tactical/ladder"], "LineStrips2D:strips"):
         d = np.diff(np.array(rung), axis=0)[0]
         assert abs(d[1]) < 1e-6 * abs(d[0])  # wind from the north: rungs run east-west
@@ -197,4 +188,41 @@ def test_tactical_view_ladder_marks_laylines_and_start_line(tmp_path: Path) -> N
         assert math.degrees(math.atan2(abs(d[0]), d[1])) == pytest.approx(40.0, abs=1e-6)
     assert _static(ents["/tactical/start_line"], "LineStrips2D:labels") == ["start line"]
     ticks = _static(ents["/tactical/track/boat/time"], "Points2D:labels")
-    assert ticks[0] == "0 s" and "30 s" in ticks
+    assert ticks == ["0 s", "10 s", "20 s", "30 s", "40 s", "50 s"]  # about 6 ticks
+
+
+def test_start_lines_from_a_scenario_a_live_log_and_lat_lon() -> None:
+    from types import SimpleNamespace
+
+    from yachtsim.logs.rerun_tactical import start_line_course
+    from yachtsim.sim.logging import scenario_course
+
+    from yachtsim.cli.view import _course
+
+    def setup(start):
+        return SimpleNamespace(scenario=SimpleNamespace(section=lambda name: dict(start)))
+
+    assert scenario_course(setup({"pin_m": [0, -150], "committee_m": [10, 150]}),
+                           (59.47, 24.8)) == {"start_line": ((0.0, -150.0), (10.0, 150.0))}
+    assert scenario_course(setup({}), (59.47, 24.8)) is None
+    # 0.001 deg of latitude north of the origin at 59.47 N: a meridian degree is
+    # 111132.95 - 559.82 cos 2phi + 1.18 cos 4phi = 111132.95 + 270.8 - 0.6 = 111403 m -> 111.4 m
+    c = scenario_course(setup({"pin_deg": [59.471, 24.8], "committee_deg": [59.47, 24.8]}),
+                        (59.47, 24.8))
+    assert c["start_line"][0][0] == pytest.approx(111.4, abs=0.1)
+    assert c["start_line"][1] == pytest.approx((0.0, 0.0), abs=1e-6)
+    meta = {"live": {k: repr(v) for k, v in {"pin_north_m": 0.0, "pin_east_m": -150.0,
+                                             "committee_north_m": 10.0,
+                                             "committee_east_m": 150.0}.items()}}
+    assert _course(meta) == start_line_course((0, -150), (10, 150))
+    assert _course({"run": {}}) is None
+
+
+def test_map_zoom_fits_the_area() -> None:
+    from yachtsim.logs.rerun_tactical import map_zoom
+
+    # 1000 m over 250 px at the equator: 4 m/px; a zoom-z tile of 256 px spans
+    # 40 075 016 / 2^z m, so 2^z = 40 075 016 / (256 x 4) = 39 136 -> z = 15.26 -> 15.25
+    assert map_zoom((0.0, 1000.0, 0.0, 10.0), 0.0) == 15.25
+    # at 60 N the tiles are half as wide: one level less
+    assert map_zoom((0.0, 1000.0, 0.0, 10.0), 60.0) == 14.25

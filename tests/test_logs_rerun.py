@@ -14,6 +14,8 @@ import pytest
 
 rr = pytest.importorskip("rerun")
 
+from rrd_read import chunks as _chunks  # noqa: E402
+from rrd_read import column as _column  # noqa: E402
 from yachtsim.logs.mcap_writer import write_run  # noqa: E402
 from yachtsim.logs.meshes import demo_boat_meshes  # noqa: E402
 from yachtsim.logs.rerun_view import (  # noqa: E402
@@ -52,25 +54,6 @@ def _track(n: int = 200, dt: float = 0.1) -> dict[str, np.ndarray]:
             "forces.aero_K_Nm": 9000 + 0 * t, "forces.hydro_leeway_rad": 0.05 + 0 * t,
             "forces.hydro_clr_x_m": 0.3 + 0 * t, "forces.hydro_induced_N": 50 + 0 * t,
             "parts.main": np.radians(0.5 * twa), "parts.boom": np.radians(0.5 * twa)}
-
-
-def _chunks(path: Path) -> dict[str, list]:
-    store = rr.chunk.RrdReader(str(path)).stream().collect()
-    out: dict[str, list] = {}
-    for ch in store.stream():
-        out.setdefault(ch.entity_path, []).append(ch)
-    return out
-
-
-def _column(chunks: list, name: str, static: bool = False) -> list:
-    vals: list = []
-    for ch in chunks:
-        if ch.is_static != static:
-            continue
-        rb = ch.to_record_batch()
-        if name in rb.schema.names:
-            vals.extend(rb.column(rb.schema.names.index(name)).to_pylist())
-    return vals
 
 
 def _scalars(chunks: list) -> np.ndarray:

@@ -64,17 +64,11 @@ def test_run_log_has_boat_meshes_and_moving_parts(tmp_path, capsys):
             key = field if topic == "/boat/state" else f"{topic.rsplit('/', 1)[1]}.{field}"
             assert key in tr and np.isfinite(tr[key]).all(), p["value"]
     # the rerun recording trims the sails: jib up all along (main+jib), reef = REEF
-    import rerun as rr
+    from rrd_read import chunks, column
 
-    store = rr.chunk.RrdReader(str(rrd)).stream().collect()
-    scale = {}
-    for ch in store.stream():
-        if ch.entity_path in ("/world/boat/jib/mesh", "/world/boat/main/mesh") \
-                and not ch.is_static:
-            rb = ch.to_record_batch()
-            if "Transform3D:scale" in rb.schema.names:
-                col = rb.column(rb.schema.names.index("Transform3D:scale")).to_pylist()
-                scale[ch.entity_path] = np.array([v[0] for v in col])
+    ents = chunks(rrd)
+    scale = {e: np.array([v[0] for v in column(ents[e], "Transform3D:scale")])
+             for e in ("/world/boat/jib/mesh", "/world/boat/main/mesh")}
     assert np.all(scale["/world/boat/jib/mesh"][:, 2] == 1.0)
     reef = tr["controls.reef"]
     assert scale["/world/boat/main/mesh"][:, 2] == pytest.approx(reef, abs=1e-6)

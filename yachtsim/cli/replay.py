@@ -284,12 +284,18 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(args.output, oserror_writes(_w), verify=check_mcap)
         result["output"] = args.output
     if args.rerun:
+        from yachtsim.logs.rerun_tactical import start_line_course
         from yachtsim.logs.rerun_view import save_run_rrd
+
+        course = None
+        if args.start_line:  # the tactical view draws the line
+            la = _floats(args.start_line, 4, "--start-line")
+            course = start_line_course(la[0:2], la[2:4], latlon_origin=origin)
 
         def _r(tmp: Path) -> None:
             save_run_rrd(tmp, tracks, meshes=meshes, origin_lat_deg=origin[0],
                          origin_lon_deg=origin[1], start_epoch_ns=start_ns,
-                         recording_id="yachtsim-replay")
+                         recording_id="yachtsim-replay", course=course)
 
         from yachtsim.logs.outputs import check_rrd, oserror_writes
 

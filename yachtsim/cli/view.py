@@ -66,6 +66,19 @@ def polar_record(p: Any) -> dict[str, Any]:
     return out
 
 
+def _course(metadata: dict[str, dict[str, str]]) -> dict[str, Any] | None:
+    """The start line a live session's log carries (metadata ``live``), for the tactical view."""
+    from yachtsim.logs.rerun_tactical import start_line_course
+
+    live = metadata.get("live", {})
+    try:
+        return start_line_course((float(live["pin_north_m"]), float(live["pin_east_m"])),
+                                 (float(live["committee_north_m"]),
+                                  float(live["committee_east_m"])))
+    except (KeyError, ValueError):
+        return None
+
+
 def _polar_for_view(path: Path) -> dict[str, Any]:
     """Our polar JSON with its optima (a full `Polar`): the dense record; a bare table
     (``tws_kn``, ``twa_deg``, ``speed_kn``): as it is."""
@@ -147,14 +160,16 @@ def run(args: argparse.Namespace) -> int:
                    "boats": {b: int(len(tr.get("t_s", ()))) for b, tr in data.tracks.items()}}
 
         sets = [x for x in data.metadata.get("run", {}).get("sail_sets", "").split(",") if x]
+        course = _course(data.metadata)
 
         def emit(rec: Any) -> None:
             rv.log_run(rec, data.tracks, meshes=data.meshes, origin_lat_deg=data.origin_lat_deg,
                        origin_lon_deg=data.origin_lon_deg, origin_alt_m=data.origin_alt_m,
-                       start_epoch_ns=data.start_epoch_ns or None, sail_sets=sets)
+                       start_epoch_ns=data.start_epoch_ns or None, sail_sets=sets,
+                       course=course)
 
         blueprint = rv.run_blueprint_for(data.tracks, origin=(
-            data.origin_lat_deg, data.origin_lon_deg, data.origin_alt_m))
+            data.origin_lat_deg, data.origin_lon_deg, data.origin_alt_m), course=course)
 
     def write(tmp: Path) -> None:
         rec = rv.open_recording(tmp, blueprint=blueprint, recording_id=src.stem)
