@@ -394,3 +394,56 @@ def test_session_report_is_json():
     rep = s.run(0.2)
     json.dumps(rep)
     assert rep["pacing"]["budget_ms"] == pytest.approx(20.0)
+
+
+def test_status_lines_fit_the_terminal():
+    from yachtsim.sim.live.status import status_lines
+
+    s = make("start-yd41.toml")
+    s.line = StartLine((0.0, -150.0), (10.0, 150.0), 180.0)
+    s.watch = StartWatch(s.line)
+    seen: list[dict] = []
+    s.on_status = seen.append
+    s.run(1.0)
+    st = seen[-1]
+    lines = status_lines(st)
+    assert len(lines) == 4 and all(len(x) <= 80 for x in lines)
+    assert "% polar" in lines[0] and "AP TWA +100" in lines[1] and "gun 2:59" in lines[2]
+    assert 90 < st["polar_pct"] < 110 or math.isnan(st["polar_pct"])
+    near = dict(st, relation=relation(
+        {"north_m": 0, "east_m": 0, "heading_rad": 0.0, "twa_rad": 0.7},
+        {"north_m": 0, "east_m": 8, "heading_rad": 0.0, "twa_rad": 0.7}, 12.5, 3.9))
+    assert "overlap, leeward  right of way (rule 11)" in status_lines(near)[3]
+    far = dict(near, relation=dict(near["relation"], distance_m=500.0))
+    assert status_lines(far)[3].strip().endswith("starboard vs starboard tack")
+
+
+def test_race_view_in_rerun(tmp_path):
+    rr = pytest.importorskip("rerun")
+    from yachtsim.logs.race_view import RaceLog, log_start_line
+
+    path = tmp_path / "race.rrd"
+    rec = rr.RecordingStream("yachtsim-test")
+    rec.save(str(path))
+    log_start_line(rec, (0.0, -150.0), (10.0, 150.0), (59.47, 24.8))
+    rl = RaceLog(rec)
+    for i in range(6):
+        rl.log(i * 0.1, {"time_to_gun_s": 0.2 - 0.1 * i, "to_line_m": 1.0 - i, "ocs": i >= 2,
+                         "gun_fired": i >= 2, "time_to_burn_s": None})
+    rec.flush()
+    rec.disconnect()
+    store = rr.chunk.RrdReader(str(path)).stream().collect()
+    paths: dict[str, int] = {}
+    texts: list[str] = []
+    for ch in store.stream():
+        p = str(ch.entity_path)
+        paths[p] = paths.get(p, 0) + 1
+        if "events" in p:
+            rb = ch.to_record_batch()
+            for name in rb.schema.names:
+                if "Text" in name or name.endswith(":text"):
+                    texts += [str(x) for x in rb.column(rb.schema.names.index(name)).to_pylist()]
+    assert {"/world/start_line", "/geo/start_line", "/plots/race/boat/time_to_gun_s",
+            "/plots/race/boat/to_line_m", "/race/events"} <= set(paths)
+    assert "/plots/race/boat/time_to_burn_s" not in paths  # None is not plotted
+    assert any("OCS" in t for t in texts) and any("gun" in t for t in texts)

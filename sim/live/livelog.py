@@ -36,6 +36,8 @@ class LiveLog:
         if self.writer is not None:
             self.writer.flush_every = flush_every  # live viewers get data within ~0.5 s
         self.server = None
+        self.race_view = None
+        self._line_logged = False
         self._resend_scene = False
         self._others: set[str] = set()
         if foxglove is not None:
@@ -64,10 +66,31 @@ class LiveLog:
         live = self.runlog.live
         return bool(live is not None and live.viewer)
 
+    def start_line(self, pin_ne: tuple[float, float], committee_ne: tuple[float, float],
+                   origin: tuple[float, float]) -> None:
+        """Show the start line in the rerun view (the MCAP has its ends in metadata ``live``)."""
+        live = self.runlog.live
+        if live is not None:
+            from yachtsim.logs.race_view import log_start_line
+
+            try:
+                log_start_line(live.rec, pin_ne, committee_ne, origin)
+            except Exception:  # a viewer problem must never stop the session
+                pass
+
     def sample(self, sim: Any, race: dict[str, float] | None,
                others: dict[str, dict[str, float]]) -> None:
         """Log the own boat (RunLog), the race numbers and the other boats at ``sim.t_s``."""
         t = float(sim.t_s)
+        if race and self.runlog.live is not None:
+            from yachtsim.logs.race_view import RaceLog
+
+            if self.race_view is None:
+                self.race_view = RaceLog(self.runlog.live.rec)
+            try:
+                self.race_view.log(t, race)
+            except Exception:
+                pass
         if self._resend_scene and self.writer is not None:
             self._resend_scene = False
             for name in [*self.runlog.names, *sorted(self._others)]:

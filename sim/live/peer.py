@@ -28,6 +28,7 @@ import math
 import os
 import socket
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -242,5 +243,5 @@ def opponent_from_log(path: str, offset_s: float = 0.0, mapping: str | None = No
                          f"{track.t_s[-1]:.0f} s)")
     return RecordedOpponent(track.t_s, track.lat_deg, track.lon_deg, track.hdg_rad,
                             track.sog_mps, track.cog_rad, track.heel_rad, track.twa_rad,
-                            name=name or (track.name or "opponent"), mmsi=mmsi,
+                            name=name or f"opponent {Path(path).stem}"[:20], mmsi=mmsi,
                             offset_s=offset_s)

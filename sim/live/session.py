@@ -229,6 +229,7 @@ class LiveSession:
         st["polar_kn"] = polar
         st["polar_pct"] = 100.0 * o["speed_kn"] / polar if polar and polar > 0 else math.nan
         st["helm"] = self.helm.describe()
+        st["loa_m"] = self.cfg.loa_m
         st["sheet"] = o.get("sheet", 1.0)
         p = self.pacer
         st["overruns"] = p.overruns if p else 0

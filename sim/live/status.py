@@ -45,7 +45,10 @@ def status_lines(st: dict[str, Any]) -> list[str]:
             f"burn {_n(race.get('time_to_burn_s'), '{:+6.1f}')} s  "
             f"bias {race.get('bias_deg', 0.0):+4.1f} {race.get('favoured', '')}{flag}")
     rel = st.get("relation")
-    if rel:
+    if rel and rel["distance_m"] > 10.0 * st.get("loa_m", 12.0):
+        lines.append(f"other {rel['distance_m']:6.0f} m at {rel['bearing_deg']:03.0f}  "
+                     f"{rel['own_tack']} vs {rel['other_tack']} tack")
+    elif rel:
         if rel["same_tack"]:
             pos = "overlap" if rel["overlap"] else (
                 "clear astern" if rel["own_clear_astern"] else "clear ahead")

@@ -335,6 +335,8 @@ def run(args: argparse.Namespace) -> int:
             except RuntimeError as exc:  # foxglove: port in use
                 raise UserError(f"--foxglove {args.foxglove}: cannot start the server ({exc})"
                                 ) from None
+            if line is not None:
+                log.start_line(line.pin_ne, line.committee_ne, origin)
         session_info = {"seed": scn.seed, "wind": scn.section("wind"),
                         "start": line.to_dict() if line is not None else None,
                         "origin_deg": list(origin), "epoch_s": epoch_s}
