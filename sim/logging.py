@@ -142,10 +142,12 @@ class RunLog:
                  origin_deg: tuple[float, float] | None = None,
                  start_epoch_ns: int | None = None,
                  metadata: dict[str, dict[str, str]] | None = None,
-                 exclusive: bool = False) -> None:
+                 exclusive: bool = False,
+                 course: dict[str, Any] | None = None) -> None:
         """``origin_deg`` / ``start_epoch_ns`` override the scenario's geographic origin and the
         default epoch of sim time 0 (a live session: the real UTC time, a followed master's
-        origin); ``metadata`` adds MCAP metadata records."""
+        origin); ``metadata`` adds MCAP metadata records; ``course`` replaces the scenario's
+        start line in the live view (a follower shows its master's)."""
         self.setup = setup
         self.mcap_path = Path(mcap_path) if mcap_path else None
         self.rrd_path = Path(rrd_path) if rrd_path else None
@@ -201,7 +203,8 @@ class RunLog:
             self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
                                  spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
                                  start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup),
-                                 course=scenario_course(setup, self.origin))
+                                 course=course if course is not None
+                                 else scenario_course(setup, self.origin))
 
     def _guarded(self, fn, *args, **kwargs) -> None:
         """Call a writer method; a write error (a full disk) ends the run with one line."""

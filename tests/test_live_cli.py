@@ -136,11 +136,11 @@ def test_realtime_run_sends_nmea_and_obeys_a_control_datagram(tmp_path):
 def test_two_processes_see_each_other_as_ais_targets(tmp_path):
     na, nb = listener(), listener()
     pa, pb = free_port(), free_port()
-    b = live(str(SCN / "start-yd41-b.toml"), "--follow", "--duration", "6", "--realtime", "2",
+    b = live(str(SCN / "start-yd41-b.toml"), "--follow", "--duration", "8", "--realtime", "4",
              "--peer", f"udp://127.0.0.1:{pa}", "--peer-listen", str(pb), "--nmea",
              f"udp://127.0.0.1:{nb.getsockname()[1]}", "--no-log", "--json",
              stdout=subprocess.PIPE)
-    a = live(str(SCN / "start-yd41.toml"), "--duration", "16", "--realtime", "2", "--peer",
+    a = live(str(SCN / "start-yd41.toml"), "--duration", "24", "--realtime", "4", "--peer",
              f"udp://127.0.0.1:{pb}", "--peer-listen", str(pa), "--nmea",
              f"udp://127.0.0.1:{na.getsockname()[1]}", "-o", str(tmp_path / "a.mcap"),
              "--json", stdout=subprocess.PIPE)
@@ -169,8 +169,8 @@ def test_two_processes_see_each_other_as_ais_targets(tmp_path):
     assert rb["peer"]["role"] == "follower" and rb["peer"]["other"] == "YD-41 1"
     assert "following the master's time, wind, start line and origin" in rb["notes"]
     assert ra["peer"]["other"] == "YD-41 2" and ra["peer"]["invalid"] == 0
-    # the follower started at the master's sim time (it waited for it)
-    assert rb["t_start_s"] > 0.0
+    # the follower started at a sim time of the master's (a 10 Hz sample time), having waited
+    assert abs(rb["t_start_s"] * 10 - round(rb["t_start_s"] * 10)) < 1e-6
     # the master's log holds both boats and the race channel
     from yachtsim.logs.mcap_reader import read_track
 
@@ -332,3 +332,17 @@ def test_live_log_replays_and_resumes(tmp_path, capsys):
     assert float(np.degrees(rp.state.eta[0, 5])) == pytest.approx(tr["heading_deg"][i], abs=2.0)
     with pytest.raises(ValueError, match="outside the log"):
         resume_point(str(log), "999")
+
+
+@pytest.mark.slow
+def test_foxglove_port_in_use_is_a_user_error(tmp_path, capsys):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        out = tmp_path / "x.mcap"
+        rc = main(["live", str(SCN / "steady-beat.toml"), "--foxglove", str(port), "-o",
+                   str(out), "--duration", "1", "--json"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and f"--foxglove {port}: cannot start the server" in err[0]
+    assert list(tmp_path.iterdir()) == []  # no log, no partial file

@@ -96,6 +96,7 @@ def test_udp_url_and_keys():
 
 
 # ------------------------------------------------------------------ helm through the port
+@pytest.mark.slow
 def test_rudder_datagram_turns_to_starboard_within_a_second():
     base = make()
     base.run(1.0)
@@ -135,6 +136,7 @@ def test_garbage_is_counted_and_ignored():
     assert ctl.last_error
 
 
+@pytest.mark.slow
 def test_heading_twa_manoeuvre_and_autopilot_commands():
     s = make()
     assert s.helm.engaged and s.helm.target()[0] == "twa"
@@ -242,6 +244,7 @@ def test_follower_shifts_its_pacing_to_the_master_time():
 
 
 # ------------------------------------------------------------------ NMEA out
+@pytest.mark.slow
 def test_nmea_rates_and_values_consistent_with_the_scenario():
     rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     rx.bind(("127.0.0.1", 0))
@@ -339,6 +342,7 @@ def test_relation_rules():
     assert not hulls_intersect((0, 0, 0), (0, 4.0, 0), L, B, L, B)
 
 
+@pytest.mark.slow
 def test_two_sessions_see_each_other_and_start_numbers():
     a = make("start-yd41.toml", cfg={"mmsi": 123456701, "name": "A"})
     b = make("start-yd41-b.toml", cfg={"mmsi": 123456702, "name": "B"})

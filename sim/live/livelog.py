@@ -27,11 +27,12 @@ class LiveLog:
     def __init__(self, setup: Any, mcap_path: Path | None, *, rerun: bool = False,
                  foxglove: tuple[str, int] | None = None, origin_deg: tuple[float, float],
                  start_epoch_ns: int, metadata: dict[str, dict[str, str]] | None = None,
-                 flush_every: int = 40) -> None:
+                 flush_every: int = 40, course: dict[str, Any] | None = None) -> None:
         from yachtsim.sim.logging import RunLog
 
         self.runlog = RunLog(setup, mcap_path, None, spawn=rerun, origin_deg=origin_deg,
-                             start_epoch_ns=start_epoch_ns, metadata=metadata)
+                             start_epoch_ns=start_epoch_ns, metadata=metadata, course=course)
+        self.scene = getattr(self.runlog, "scene", self.runlog.meshes)  # what the MCAP shows
         self.writer = self.runlog.writer
         if self.writer is not None:
             self.writer.flush_every = flush_every  # live viewers get data within ~0.5 s
@@ -53,13 +54,33 @@ class LiveLog:
                     if str(getattr(channel, "topic", "")).endswith("/scene"):
                         log._resend_scene = True
 
-            self.server = fg.start_server(name="yachtsim live", host=foxglove[0],
-                                          port=foxglove[1], context=self.writer.context,
-                                          server_listener=_Listener())
+            try:
+                self.server = fg.start_server(name="yachtsim live", host=foxglove[0],
+                                              port=foxglove[1], context=self.writer.context,
+                                              server_listener=_Listener())
+            except RuntimeError:  # the port is taken: leave no log file behind
+                self._discard()
+                raise
+            self._port = int(self.server.port)
+
+    _port: int | None = None
+
+    def _discard(self) -> None:
+        rl = self.runlog
+        if rl.live is not None:
+            rl.live.close()
+            rl.live = None
+        if rl.writer is not None:
+            rl.writer.close()
+            rl.writer = None
+        if rl.tmp is not None and rl.tmp.exists():
+            rl.tmp.unlink()
+        self.writer = None
 
     @property
     def foxglove_port(self) -> int | None:
-        return None if self.server is None else int(self.server.port)
+        """The port the Foxglove server listens (listened) on."""
+        return self._port
 
     @property
     def rerun_viewer(self) -> bool:

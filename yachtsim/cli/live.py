@@ -331,7 +331,9 @@ def run(args: argparse.Namespace) -> int:
                 log = LiveLog(setup, out_path, rerun=args.rerun,
                               foxglove=(args.host, args.foxglove) if args.foxglove is not None
                               else None, origin_deg=origin,
-                              start_epoch_ns=int(round(epoch_s * 1e9)), metadata=meta)
+                              start_epoch_ns=int(round(epoch_s * 1e9)), metadata=meta,
+                              course={"start_line": (line.pin_ne, line.committee_ne)}
+                              if line is not None else None)
             except RuntimeError as exc:  # foxglove: port in use
                 raise UserError(f"--foxglove {args.foxglove}: cannot start the server ({exc})"
                                 ) from None
