@@ -27,11 +27,13 @@ class LiveLog:
     def __init__(self, setup: Any, mcap_path: Path | None, *, rerun: bool = False,
                  foxglove: tuple[str, int] | None = None, origin_deg: tuple[float, float],
                  start_epoch_ns: int, metadata: dict[str, dict[str, str]] | None = None,
-                 flush_every: int = 40, course: dict[str, Any] | None = None) -> None:
+                 flush_every: int = 40, course: dict[str, Any] | None = None,
+                 exclusive: bool = False) -> None:
         from yachtsim.sim.logging import RunLog
 
         self.runlog = RunLog(setup, mcap_path, None, spawn=rerun, origin_deg=origin_deg,
-                             start_epoch_ns=start_epoch_ns, metadata=metadata, course=course)
+                             start_epoch_ns=start_epoch_ns, metadata=metadata, course=course,
+                             exclusive=exclusive)
         self.scene = getattr(self.runlog, "scene", self.runlog.meshes)  # what the MCAP shows
         self.writer = self.runlog.writer
         if self.writer is not None:
@@ -66,15 +68,7 @@ class LiveLog:
     _port: int | None = None
 
     def _discard(self) -> None:
-        rl = self.runlog
-        if rl.live is not None:
-            rl.live.close()
-            rl.live = None
-        if rl.writer is not None:
-            rl.writer.close()
-            rl.writer = None
-        if rl.tmp is not None and rl.tmp.exists():
-            rl.tmp.unlink()
+        self.runlog.discard()
         self.writer = None
 
     @property
@@ -118,7 +112,7 @@ class LiveLog:
                 self.writer.write_scene(name, t, self.runlog.scene)
         self.runlog.sample(sim)
         if race and self.writer is not None:
-            self.writer.write_race("boat", t, race)
+            self.runlog._guarded(self.writer.write_race, "boat", t, race)
         for name, st in others.items():
             state = {k: float(st[k]) for k in STATE_OTHER if k in st}
             pose = (state["north_m"], state["east_m"], 0.0, state.get("heel_deg", 0.0) * DEG,
@@ -131,9 +125,14 @@ class LiveLog:
                 self.runlog.live.log_step(name, t, state, pose=pose)
             self._others.add(name)
 
-    def close(self) -> None:
+    @property
+    def path(self) -> Path | None:
+        """Where the log is (after :meth:`close`: the name it was placed under)."""
+        return self.runlog.mcap_path
+
+    def close(self, interrupted: bool = False) -> None:
         try:
-            self.runlog.close()
+            self.runlog.close(interrupted=interrupted)
         finally:
             if self.server is not None:
                 try:

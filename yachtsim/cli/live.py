@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 from typing import Any
 
 DEFAULT_NMEA_PORT = 10110
@@ -76,20 +75,6 @@ def register(sub: Any) -> None:
     p.add_argument("--mmsi", type=int, default=None,
                    help="MMSI of this boat (default 123456701, 123456702 with --follow)")
     p.set_defaults(func=run)
-
-
-def _default_log_path(name: str) -> Path:
-    import datetime as _dt
-
-    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    d = Path("runs")
-    d.mkdir(exist_ok=True)
-    p = d / f"live-{name}-{stamp}.mcap"
-    i = 1
-    while p.exists():
-        p = d / f"live-{name}-{stamp}-{i}.mcap"
-        i += 1
-    return p
 
 
 def _udp(text: str, default_port: int | None, what: str) -> tuple[str, int]:
@@ -174,8 +159,6 @@ def run(args: argparse.Namespace) -> int:
     import signal
     import time
 
-    import numpy as np
-
     from yachtsim.cli.common import check_distinct_outputs, check_output_path, print_json
     from yachtsim.forces.errors import UserError
     from yachtsim.logs.ais import DEFAULT_MMSI
@@ -190,9 +173,11 @@ def run(args: argparse.Namespace) -> int:
                                                      if x]
     out_path = None
     if not args.no_log:
+        from yachtsim.cli.run import _default_log_path
+
         check_distinct_outputs({"-o": args.output}, inputs)
-        out_path = check_output_path(args.output, args.force) if args.output else \
-            _default_log_path(scn.name)
+        out_path = check_output_path(args.output, args.force, inputs) if args.output else \
+            _default_log_path(f"live-{scn.name}")
         if out_path.suffix.lower() != ".mcap":
             raise UserError(f"{out_path}: -o must name an .mcap file")
     control_addr = _udp(args.control, None, "--control") if args.control else None
@@ -246,6 +231,7 @@ def run(args: argparse.Namespace) -> int:
     say = (lambda msg: print(msg, file=sys.stderr)) if not args.json else (lambda msg: None)
     peer = opponent = control = keyboard = nmea = log = None
     stop_handlers: dict[int, Any] = {}
+    stopped_by: list[int] = []
     polar = polar_table(setup.boat, float(scn.section("wind").get("tws_kn", 12.0)))
     try:
         if peer_addr is not None:
@@ -332,6 +318,7 @@ def run(args: argparse.Namespace) -> int:
                               foxglove=(args.host, args.foxglove) if args.foxglove is not None
                               else None, origin_deg=origin,
                               start_epoch_ns=int(round(epoch_s * 1e9)), metadata=meta,
+                              exclusive=not args.force,
                               course={"start_line": (line.pin_ne, line.committee_ne)}
                               if line is not None else None)
             except RuntimeError as exc:  # foxglove: port in use
@@ -353,6 +340,7 @@ def run(args: argparse.Namespace) -> int:
         def _stop(signum: int, _frame: Any) -> None:
             if session.stop_requested and signum == signal.SIGINT:
                 raise KeyboardInterrupt
+            stopped_by.append(signum)
             session.request_stop("SIGTERM" if signum == signal.SIGTERM else "Ctrl-C")
 
         for sig in (signal.SIGINT, signal.SIGTERM):
@@ -378,21 +366,23 @@ def run(args: argparse.Namespace) -> int:
             if thing is not None:
                 thing.close()
         if log is not None:
-            log.close()
-    report["log"] = str(out_path) if out_path else None
+            log.close(interrupted=bool(stopped_by))
+    report["log"] = str(log.path) if log is not None and log.path else None
     report["notes"] = notes
     report["boat"] = setup.boat.name
     report["mmsi"] = mmsi
     if log is not None and log.foxglove_port is not None:
         report["foxglove_port"] = log.foxglove_port
+    # stopped by q or --duration: 0; by Ctrl-C / SIGTERM: 128 + N (as every command), the
+    # report printed and the log complete all the same
+    rc = 128 + stopped_by[0] if stopped_by else 0
     if args.json:
         print_json(report)
-        return 0
+        return rc
     if interactive:
         print()
     _print_report(report)
-    del np
-    return 0
+    return rc
 
 
 class _StatusPrinter:
