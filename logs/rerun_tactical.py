@@ -237,10 +237,22 @@ def log_tactical_static(rec: Any, tracks: Mapping[str, Mapping[str, np.ndarray]]
     return box
 
 
+def log_marker_style(rec: Any, boat: str, colour: Sequence[int]) -> None:
+    """The boat's marker (white dot) and heading arrow (its colour) in the tactical view
+    (static; once per boat)."""
+    import rerun as rr
+
+    rec.log(f"tactical/boats/{boat}/position", rr.Points2D.from_fields(
+        colors=[[255, 255, 255, 255]], radii=rr.Radius.ui_points(6.0), draw_order=30.0),
+        static=True)
+    rec.log(f"tactical/boats/{boat}/heading", rr.Arrows2D.from_fields(
+        colors=[list(colour)], radii=rr.Radius.ui_points(2.0), draw_order=30.0), static=True)
+
+
 def log_tactical_columns(rec: Any, boat: str, pose: tuple[np.ndarray, ...], times: Times,
-                         colour: Sequence[int], heading_len_m: float = 30.0) -> None:
-    """The boat's position (white dot) and its heading (an arrow ``heading_len_m`` long in
-    the boat's colour) at every pose sample."""
+                         heading_len_m: float = 30.0) -> None:
+    """The boat's position and its heading (an arrow ``heading_len_m`` long) at every pose
+    sample (styles: `log_marker_style`)."""
     import rerun as rr
 
     t, n, e, _d, _r, _p, yaw = pose
@@ -250,8 +262,3 @@ def log_tactical_columns(rec: Any, boat: str, pose: tuple[np.ndarray, ...], time
                      columns=rr.Points2D.columns(positions=xy))
     rec.send_columns(f"tactical/boats/{boat}/heading", indexes=times(t),
                      columns=rr.Arrows2D.columns(origins=xy, vectors=vec))
-    rec.log(f"tactical/boats/{boat}/position", rr.Points2D.from_fields(
-        colors=[[255, 255, 255, 255]], radii=rr.Radius.ui_points(6.0), draw_order=30.0),
-        static=True)
-    rec.log(f"tactical/boats/{boat}/heading", rr.Arrows2D.from_fields(
-        colors=[list(colour)], radii=rr.Radius.ui_points(2.0), draw_order=30.0), static=True)

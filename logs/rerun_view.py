@@ -30,6 +30,7 @@ from yachtsim.logs.meshes import Mesh
 from yachtsim.logs.rerun_boat import log_boat_columns, log_boat_static, log_water
 from yachtsim.logs.rerun_polar import log_polar, polar_arrays, polar_blueprint, save_polar_rrd
 from yachtsim.logs.rerun_tactical import (
+    log_marker_style,
     log_tactical_columns,
     log_tactical_static,
     map_zoom,
@@ -320,6 +321,7 @@ def log_static(rec: Any, boat: str, meshes: Sequence[Mesh | Sequence] | None,
     """Meshes and series styles of one boat (static). ``several``: more than one boat is
     shown, so series names carry the boat's name and colours tell the boats apart."""
     log_boat_static(rec, boat, meshes, _boat_colour(colour_index))
+    log_marker_style(rec, boat, _boat_colour(colour_index))
     log_series_styles(rec, boat, colour_index, force_names, several=several)
 
 
@@ -393,7 +395,7 @@ def log_columns(rec: Any, boat: str, track: Mapping[str, Any], *,
     pose = log_boat_columns(rec, boat, track, times, origin=origin, meshes=meshes,
                             sail_sets=sail_sets, carry=carry)
     if pose is not None:
-        log_tactical_columns(rec, boat, pose, times, _boat_colour(colour_index))
+        log_tactical_columns(rec, boat, pose, times)
     for p in SAILING_PLOTS:
         for s in p.series:
             if s.field not in track:
