@@ -391,6 +391,27 @@ def initial_nav(est: EstimatedState, t0_s: float, track: Track | None = None) ->
     }
 
 
+def initial_state(nav: dict[str, float], notes: list[str], what: str = "the branch") -> Any:
+    """The simulator's ``BoatState`` of :func:`initial_nav` quantities: upright when the heel
+    was not logged (a note for ``notes``), the crew on the windward rail upwind and reaching
+    (|TWA| < 120 deg), centred downwind, the recorded rudder or amidships."""
+    from yachtsim.sim.api import BoatState
+
+    heel0 = nav["heel_rad"]
+    if not math.isfinite(heel0):
+        heel0 = 0.0
+        notes.append(f"heel not logged: {what} starts upright (it settles in a few s)")
+    twa0 = nav["twa_rad"]
+    crew = math.copysign(1.0, twa0) if math.isfinite(twa0) and abs(twa0) < 2.1 else 0.0
+    rud0 = nav["rudder_rad"] if math.isfinite(nav["rudder_rad"]) else 0.0
+    return BoatState.from_nav(
+        speed_ms=nav["speed_ms"], heading_rad=nav["heading_rad"], heel_rad=heel0,
+        drift_rad=nav["beta_rad"], yaw_rate_rad_s=nav["yaw_rate_rad_s"],
+        roll_rate_rad_s=nav["roll_rate_rad_s"], north_m=nav["north_m"], east_m=nav["east_m"],
+        rudder_rad=rud0, crew=crew,
+    )
+
+
 def branch(
     track: Track, est: EstimatedState, boat: Any, t0_s: float, whatif: str,
     duration_s: float = 60.0, dt_s: float = 0.05, log_every_s: float = 0.5,
@@ -400,7 +421,7 @@ def branch(
 ) -> BranchResult:
     """Simulate from the estimated state at ``t0_s`` (see the module docstring)."""
     try:
-        from yachtsim.sim.api import BoatState, Controls, Simulation
+        from yachtsim.sim.api import Controls, Simulation
     except ImportError as exc:
         raise ReplayError(f"the simulator (sim.api) is not available yet: {exc}") from None
     from pathlib import Path
@@ -424,19 +445,7 @@ def branch(
         if math.isfinite(nav["rudder_rad"]) and helm.mode != "rudder":
             helm.integral = float(np.clip(nav["rudder_rad"], -helm.max_integral_rad,
                                           helm.max_integral_rad))
-    heel0 = nav["heel_rad"]
-    if not math.isfinite(heel0):
-        heel0 = 0.0
-        notes.append("heel not logged: the branch starts upright (it settles in a few s)")
-    twa0 = nav["twa_rad"]
-    crew = math.copysign(1.0, twa0) if math.isfinite(twa0) and abs(twa0) < 2.1 else 0.0
-    rud0 = nav["rudder_rad"] if math.isfinite(nav["rudder_rad"]) else 0.0
-    init = BoatState.from_nav(
-        speed_ms=nav["speed_ms"], heading_rad=nav["heading_rad"], heel_rad=heel0,
-        drift_rad=nav["beta_rad"], yaw_rate_rad_s=nav["yaw_rate_rad_s"],
-        roll_rate_rad_s=nav["roll_rate_rad_s"], north_m=nav["north_m"], east_m=nav["east_m"],
-        rudder_rad=rud0, crew=crew,
-    )
+    init = initial_state(nav, notes, "the branch")
     if helm is None:
         p = Path(whatif)
         if not p.is_file():

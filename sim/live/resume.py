@@ -12,7 +12,6 @@ recorded instant ``T`` (so NMEA times continue the recording's clock).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,8 +36,13 @@ def resume_point(path: str, at: str, *, mapping: str | None = None, fmt: str | N
     ValueErrors with a one-line message)."""
     from yachtsim.logs.imports import import_log
     from yachtsim.sim.estimation import estimate_state
-    from yachtsim.sim.replay import initial_nav, make_wind_field, parse_time, recorded_wind
-    from yachtsim.sim.state import BoatState
+    from yachtsim.sim.replay import (
+        initial_nav,
+        initial_state,
+        make_wind_field,
+        parse_time,
+        recorded_wind,
+    )
 
     track, _rep = import_log(path, fmt=fmt, mapping=mapping)
     t0 = parse_time(at, track)
@@ -48,18 +52,7 @@ def resume_point(path: str, at: str, *, mapping: str | None = None, fmt: str | N
     tws0, twd0, shifts = recorded_wind(est, t0, max(remaining, 1.0))
     wind = make_wind_field(tws0, twd0, shifts, horizon_s)
     notes: list[str] = []
-    heel0 = nav["heel_rad"]
-    if not math.isfinite(heel0):
-        heel0 = 0.0
-        notes.append("heel not logged: the session starts upright (it settles in a few s)")
-    twa0 = nav["twa_rad"]
-    crew = math.copysign(1.0, twa0) if math.isfinite(twa0) and abs(twa0) < 2.1 else 0.0
-    rud0 = nav["rudder_rad"] if math.isfinite(nav["rudder_rad"]) else 0.0
-    state = BoatState.from_nav(
-        speed_ms=nav["speed_ms"], heading_rad=nav["heading_rad"], heel_rad=heel0,
-        drift_rad=nav["beta_rad"], yaw_rate_rad_s=nav["yaw_rate_rad_s"],
-        roll_rate_rad_s=nav["roll_rate_rad_s"], north_m=nav["north_m"], east_m=nav["east_m"],
-        rudder_rad=rud0, crew=crew)
+    state = initial_state(nav, notes, "the session")
     return ResumePoint(t_log_s=t0, epoch_s=float(track.epoch_s) + t0,
                        origin_deg=(float(est.origin_lat_deg), float(est.origin_lon_deg)),
                        state=state, wind=wind, tws_ms=float(tws0), notes=notes)

@@ -256,19 +256,18 @@ class LiveSession:
             raise UserError(f"the simulation diverged at t = {t:.2f} s (dt {sim.dt_s:g} s)")
         other = self.other_boat()
         other_st = self._other_state(other, o["twd_deg"]) if other is not None else None
+        rec = self.own_record(obs) if (self.peer is not None and sample) or nmea_due else None
         if sample:
             self.race = self._race(o, other_st)
             if self.log is not None:
                 others = {self.cfg.other_name: other_st} if other_st is not None else {}
                 self.log.sample(sim, numbers(self.race) if self.race else None, others)
             if self.peer is not None:
-                rec = self.own_record(obs)
                 self.peer.send(t, {k: rec[k] for k in (
                     "name", "mmsi", "loa_m", "beam_m", "lat_deg", "lon_deg", "heading_deg",
                     "cog_deg", "sog_kn", "speed_kn", "heel_deg", "twa_deg", "rudder_deg")},
                     self.session_info)
         if nmea_due:
-            rec = self.own_record(obs)
             ais_recs = []
             if other is not None:
                 ais_recs.append({"mmsi": other.mmsi, "name": other.name, "lat_deg": other.lat_deg,
