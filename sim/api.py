@@ -348,8 +348,9 @@ def _rudder_table_from_log(path: str, scn: Scenario) -> list[list[float]]:
 
 def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                    controller: str | None = None, n: int | None = None,
-                   ensemble: bool = True) -> ScenarioSetup:
-    """Build boat, dynamics, environment, initial state and controllers from a scenario."""
+                   ensemble: bool = True, boat: Boat | None = None) -> ScenarioSetup:
+    """Build boat, dynamics, environment, initial state and controllers from a scenario
+    (``boat``: an already built boat instead of the scenario's boat file, as a sweep does)."""
     if not isinstance(scn, Scenario):
         scn = load_scenario(scn)
     if (controller or scn.controller) == "prescribed":
@@ -358,7 +359,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
             raise UserError(f"{scn.path}: prescribed is missing: controller 'prescribed' needs "
                             "[prescribed] rudder_deg = [[t_s, deg], ...] or log = FILE "
                             "(this scenario has none; use --controller autopilot)")
-    boat = load_boat(scn.boat_path)
+    boat = load_boat(scn.boat_path) if boat is None else boat
     dsec = scn.section("dynamics")
     opts = DynOptions(munk=bool(dsec.get("munk", True)),
                       heave_pitch=bool(dsec.get("heave_pitch", True)),

@@ -44,6 +44,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("replay", "replay"),
     ("live", "live"),
     ("recover", "recover"),
+    ("sweep", "sweep"),
 )
 
 

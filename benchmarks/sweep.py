@@ -1,0 +1,115 @@
+"""Benchmark: sweep throughput per task kind, in this process and on a LocalCluster of 1 and 2
+workers, and the 2-worker / 1-worker speed-up.
+
+    python benchmarks/sweep.py [--tasks polar,certificate,run] [--variants N] [--repeat R]
+                               [--json]
+
+Task kinds (YD-41 variants of the rig height, so no two variants share a model):
+  polar        one TWS (12 kn), orc mode, the default TWAs, every sail set (the issue's
+               "thousands of variants per minute" case, once the kernel is compiled)
+  certificate  the full ORC grid and every handicap figure
+  run          the Monte Carlo start of scenarios/sweeps/start.toml (66 s at dt 0.1)
+Each figure is the median of R timed runs; a cluster's start-up and its workers' first
+imports are not timed (one warm-up chunk per worker first). "serial" is the same variants
+run in this process without Dask. The machine's load average is printed alongside: on a
+shared machine the ratio of one run beats absolute times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+YD41 = ROOT / "scenarios" / "boats" / "yd41.toml"
+
+
+def _spec(task: str, n: int):
+    from yachtsim.sim.sweep.spec import sweep_from_dict
+
+    heights = {"from": 15.0, "to": 15.0 + 0.01 * (n - 1), "n": n} if n > 1 else [16.2]
+    if task == "run":
+        data = {"task": "run", "base": str(ROOT / "scenarios" / "start.toml"),
+                "design": "random", "samples": n, "seed": 1,
+                "parameters": {"manoeuvres[0].t_s": {"uniform": [14.0, 22.0]},
+                               "manoeuvres[1].t_s": {"uniform": [32.0, 40.0]}},
+                "run": {"start_line_m": [[170.0, -200.0], [170.0, 200.0]], "gun_s": 60.0}}
+    else:
+        data = {"task": task, "base": str(YD41), "parameters": {"rig.p_m": heights}}
+        if task == "polar":
+            data["polar"] = {"tws_kn": [12.0], "mode": "orc"}
+    return sweep_from_dict(data, ROOT / "benchmarks" / f"{task}.toml")
+
+
+def _time(engine, spec, variants, chunk: int | None) -> float:
+    from yachtsim.sim.sweep.engine import run_sweep
+
+    t = time.perf_counter()
+    out = run_sweep(engine, spec.task, spec.options, variants, {}, chunk=chunk)
+    wall = time.perf_counter() - t
+    bad = [o for o in out.values() if o["status"] != "ok"]
+    assert not bad, bad[0]["error"]
+    return wall
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tasks", default="polar,certificate,run")
+    ap.add_argument("--variants", type=int, default=None,
+                    help="variants per task (default: polar 16, certificate 8, run 8)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+
+    from yachtsim.sim.sweep.engine import Engine, open_engine
+    from yachtsim.sim.sweep.variants import build_variants
+
+    defaults = {"polar": 16, "certificate": 8, "run": 8}
+    results: dict = {"date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(),
+                     "load_before": os.getloadavg()[0], "tasks": {}}
+    for task in args.tasks.split(","):
+        n = args.variants or defaults[task]
+        spec = _spec(task, n)
+        variants = build_variants(spec)
+        warm = build_variants(_spec(task, 2))
+        row: dict = {"variants": n}
+        serial = Engine("serial", 1)
+        _time(serial, spec, warm[:1], None)
+        row["serial_s"] = statistics.median(_time(serial, spec, variants, None)
+                                            for _ in range(args.repeat))
+        for workers in (1, 2):
+            with open_engine(workers=workers) as eng:
+                _time(eng, spec, warm[:workers], 1)  # imports and caches on every worker
+                walls = [_time(eng, spec, variants, None) for _ in range(args.repeat)]
+            row[f"workers{workers}_s"] = statistics.median(walls)
+            row[f"workers{workers}_all_s"] = [round(w, 3) for w in walls]
+        for k in ("serial", "workers1", "workers2"):
+            row[f"{k}_per_min"] = 60.0 * n / row[f"{k}_s"]
+        row["speedup_2_vs_1"] = row["workers1_s"] / row["workers2_s"]
+        row["engine_overhead_s_per_variant"] = (row["workers1_s"] - row["serial_s"]) / n
+        results["tasks"][task] = row
+    results["load_after"] = os.getloadavg()[0]
+    if args.json:
+        print(json.dumps(results, indent=2))
+        return 0
+    print(f"sweep benchmark {results['date']}, {results['cores']} cores, load average "
+          f"{results['load_before']:.1f} -> {results['load_after']:.1f}; medians of "
+          f"{args.repeat} runs")
+    print(f"{'task':<12}{'variants':>9}{'serial/min':>12}{'1 worker/min':>14}"
+          f"{'2 workers/min':>15}{'2 vs 1':>8}{'overhead s':>12}")
+    for task, r in results["tasks"].items():
+        print(f"{task:<12}{r['variants']:>9}{r['serial_per_min']:>12.1f}"
+              f"{r['workers1_per_min']:>14.1f}{r['workers2_per_min']:>15.1f}"
+              f"{r['speedup_2_vs_1']:>8.2f}{r['engine_overhead_s_per_variant']:>12.4f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
