@@ -9,6 +9,7 @@ Task kinds (YD-41 variants of the rig height, so no two variants share a model):
                "thousands of variants per minute" case, once the kernel is compiled)
   certificate  the full ORC grid and every handicap figure
   run          the Monte Carlo start of scenarios/sweeps/start.toml (66 s at dt 0.1)
+  manoeuvres   the manoeuvre table at 12 kn, a tack and a gybe (65 s each at dt 0.05)
 Each figure is the median of R timed runs; a cluster's start-up and its workers' first
 imports are not timed (one warm-up chunk per worker first). "serial" is the same variants
 run in this process without Dask. The machine's load average is printed alongside: on a
@@ -36,15 +37,16 @@ def _spec(task: str, n: int):
 
     heights = {"from": 15.0, "to": 15.0 + 0.01 * (n - 1), "n": n} if n > 1 else [16.2]
     if task == "run":
-        data = {"task": "run", "base": str(ROOT / "scenarios" / "start.toml"),
+        data = {"task": "run", "base": str(ROOT / "scenarios" / "start-approach.toml"),
                 "design": "random", "samples": n, "seed": 1,
                 "parameters": {"manoeuvres[0].t_s": {"uniform": [14.0, 22.0]},
-                               "manoeuvres[1].t_s": {"uniform": [32.0, 40.0]}},
-                "run": {"start_line_m": [[170.0, -200.0], [170.0, 200.0]], "gun_s": 60.0}}
+                               "manoeuvres[1].t_s": {"uniform": [32.0, 40.0]}}}
     else:
         data = {"task": task, "base": str(YD41), "parameters": {"rig.p_m": heights}}
         if task == "polar":
             data["polar"] = {"tws_kn": [12.0], "mode": "orc"}
+        if task == "manoeuvres":
+            data["manoeuvres"] = {"tws_kn": [12.0]}
     return sweep_from_dict(data, ROOT / "benchmarks" / f"{task}.toml")
 
 
@@ -61,9 +63,10 @@ def _time(engine, spec, variants, chunk: int | None) -> float:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--tasks", default="polar,certificate,run")
+    ap.add_argument("--tasks", default="polar,certificate,run,manoeuvres")
     ap.add_argument("--variants", type=int, default=None,
-                    help="variants per task (default: polar 16, certificate 8, run 8)")
+                    help="variants per task (default: polar 16, certificate 8, run 8, "
+                    "manoeuvres 4)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
@@ -71,7 +74,7 @@ def main() -> int:
     from yachtsim.sim.sweep.engine import Engine, open_engine
     from yachtsim.sim.sweep.variants import build_variants
 
-    defaults = {"polar": 16, "certificate": 8, "run": 8}
+    defaults = {"polar": 16, "certificate": 8, "run": 8, "manoeuvres": 4}
     results: dict = {"date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(),
                      "load_before": os.getloadavg()[0], "tasks": {}}
     for task in args.tasks.split(","):

@@ -439,6 +439,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         polar = info.speed_ms
         if sail_idx < 0:
             st.act["sail_set"][:] = -1
+        st.eta[:, 0] += float(ini.get("north_m", 0.0))  # where the file puts the boat
+        st.eta[:, 1] += float(ini.get("east_m", 0.0))
     else:
         heading = ini.get("heading_deg")
         psi = np.mod(twd0 - twa0, 2 * np.pi) if heading is None else \

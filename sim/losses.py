@@ -60,19 +60,3 @@ def distance_lost(north_m: ArrayLike, east_m: ArrayLike, t_s: ArrayLike, i0: Arr
         time_lost = np.where(rate > 0, lost / np.where(rate > 0, rate, 1.0), np.nan)
     return {"distance_lost_m": lost, "distance_lost_boat_lengths": lost / loa_m,
             "time_lost_s": time_lost, "progress_m": progress}
-
-
-def distance_to_line(north_m: ArrayLike, east_m: ArrayLike, end1: ArrayLike, end2: ArrayLike,
-                     twd_rad: float) -> NDArray:
-    """Signed distance (m) from positions to a start line through ``end1`` and ``end2``
-    ((north_m, east_m) each): positive behind the line (on the side away from the wind,
-    ``twd_rad`` the direction it blows from), negative on the course side (over the line).
-    The line is taken as infinite: past its ends the distance is to its extension."""
-    p1 = np.asarray(end1, dtype=float)
-    p2 = np.asarray(end2, dtype=float)
-    d = p2 - p1
-    nrm = np.array([-d[1], d[0]]) / max(float(np.hypot(d[0], d[1])), 1e-9)
-    if nrm[0] * np.cos(twd_rad) + nrm[1] * np.sin(twd_rad) < 0:
-        nrm = -nrm  # the normal towards the wind (the course side)
-    return -((np.asarray(north_m, dtype=float) - p1[0]) * nrm[0]
-             + (np.asarray(east_m, dtype=float) - p1[1]) * nrm[1])

@@ -180,7 +180,8 @@ def manoeuvre_table(boat: Any, tws_kn: Sequence[float] = DEFAULT_TWS_KN,
             data = manoeuvre_scenario(path.resolve(), kind, tws, t_manoeuvre_s=t_m,
                                       after_s=after_s, dt_s=dt_s, sail_set=sset, extra=extra)
             try:
-                run = execute(setup_scenario(scenario_from_dict(data, path.parent / "m.toml")))
+                run = execute(setup_scenario(scenario_from_dict(data, path.parent / "m.toml"),
+                                             boat=b))
             except UserError as exc:
                 rec["error"] = str(exc)
                 out.append(rec)

@@ -346,10 +346,9 @@ def test_relation_rules():
 def test_two_sessions_see_each_other_and_start_numbers():
     a = make("start-yd41.toml", cfg={"mmsi": 123456701, "name": "A"})
     b = make("start-yd41-b.toml", cfg={"mmsi": 123456702, "name": "B"})
-    for s in (a, b):  # the CLI places a steady boat at initial.north_m / east_m
+    for s in (a, b):  # setup_scenario places the steady boat at initial.north_m / east_m
         ini = s.setup.scenario.section("initial")
-        s.sim.state.eta[:, 0] += ini["north_m"]
-        s.sim.state.eta[:, 1] += ini["east_m"]
+        assert s.sim.state.eta[0, 0] == ini["north_m"] and s.sim.state.eta[0, 1] == ini["east_m"]
         s.line = StartLine((0.0, -150.0), (10.0, 150.0), 180.0)
         s.watch = StartWatch(s.line)
     pa = PeerLink(("127.0.0.1", 9), ("127.0.0.1", 0), "master")

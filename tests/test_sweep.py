@@ -141,8 +141,8 @@ def test_distributions_are_inverse_cdfs():
      '[polar]\ntws_kn = [0, 12]\n', "polar.tws_kn = [0.0, 12.0]", "(0, 60] kn"),
     ('task = "polar"\nbase = "@BOATS@/yd41.toml"\nsaples = 3\n[parameters]\nrig.p_m = [16]\n',
      "saples = 3", "did you mean 'samples'"),
-    ('task = "run"\nbase = "@ROOT@/scenarios/tack.toml"\n[parameters]\n"wind.tws_kn" = [8]\n'
-     '[run]\ngun_s = 60\n', "run.start_line_m = 60", "both run.start_line_m and run.gun_s"),
+    ('task = "manoeuvres"\nbase = "@BOATS@/yd41.toml"\n[parameters]\nrig.p_m = [16]\n'
+     '[manoeuvres]\nkinds = ["roll"]\n', "manoeuvres.kinds = ['roll']", "'tack', 'gybe'"),
     ('task = "polar"\nbase = "@BOATS@/yd41.toml"\n[parameters]\n"rig p" = [16]\n',
      'parameters."rig p"', "not a dotted name"),
 ])
@@ -233,6 +233,12 @@ base = "@ROOT@/scenarios/tack.toml"
     with pytest.raises(UserError, match=r"variant 0 .*manoeuvres\[0\]\.t_s = 200.0: after the "
                        "end of the run"):
         build_variants(load_sweep(bad))
+    line = _sweep(tmp_path, 'task = "run"\nbase = "@ROOT@/scenarios/start-approach.toml"\n'
+                  '[parameters]\n"start.committee_m" = [[0.0, 200.0], [0.0, -199.0]]\n', "l.toml")
+    with pytest.raises(UserError) as exc:  # the start line is checked as yachtsim live does
+        build_variants(load_sweep(line))
+    (msg,) = exc.value.problems
+    assert "variant 1 " in msg and "the line is 1.0 m long" in msg
 
 
 def test_fleet_is_every_boat_file_of_the_folder():
@@ -292,15 +298,20 @@ def test_summary_of_random_draws():
 
 
 def test_start_figures_by_hand():
+    from yachtsim.sim.live.start import StartLine
+
     # line along east through north = 100, wind from the north; the boat sails north at 5 m/s
     t = np.arange(0.0, 30.1, 0.5)
-    rec = {"t_s": t, "north_m": 5.0 * t, "east_m": 0.0 * t, "speed_kn": 0 * t + 9.72,
-           "twd_deg": 0 * t}
-    f = start_figures(rec, [[100.0, -50.0], [100.0, 50.0]], 15.0)
-    assert f["to_line_at_gun_m"] == pytest.approx(25.0)  # 100 - 75 m, behind
-    assert f["over_at_gun"] is False and f["line_crossed_s"] == pytest.approx(20.0)
-    f = start_figures(rec, [[100.0, 50.0], [100.0, -50.0]], 24.0)  # ends either way round
+    rec = {"t_s": t, "north_m": 5.0 * t, "east_m": 0.0 * t, "vn_ms": 0 * t + 5.0,
+           "ve_ms": 0 * t, "speed_kn": 0 * t + 9.72, "twd_deg": 0 * t}
+    f = start_figures(rec, StartLine((100.0, -50.0), (100.0, 50.0), 15.0))
+    assert f["to_line_at_gun_m"] == pytest.approx(25.0)  # 100 - 5 x 15 m, behind the line
+    assert f["speed_at_gun_kn"] == pytest.approx(9.72) and f["over_at_gun"] is False
+    # on the line at 20 s, over it at the next sample (20.5 s): started 5.5 s late
+    assert f["started_s"] == pytest.approx(20.5) and f["start_late_s"] == pytest.approx(5.5)
+    f = start_figures(rec, StartLine((100.0, 50.0), (100.0, -50.0), 24.0))  # ends swapped
     assert f["to_line_at_gun_m"] == pytest.approx(-20.0) and f["over_at_gun"] is True
+    assert f["started_s"] is None  # over at the gun and never back: no start
 
 
 # -------------------------------------------------------------------------- journal

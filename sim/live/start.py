@@ -61,6 +61,48 @@ class StartLine:
                    float(d["gun_s"]))
 
 
+def start_line_from_scenario(scn: Any, origin: tuple[float, float] | None = None
+                             ) -> StartLine | None:
+    """The scenario's ``[start]`` line in its local frame (None without one): ``pin_m`` /
+    ``committee_m`` as [north_m, east_m], or ``pin_deg`` / ``committee_deg`` as [lat, lon]
+    about ``origin`` (default: the scenario's ``outputs.origin_lat_deg`` / ``_lon_deg``).
+    A line that is not 5 to 5000 m long, or an end more than 50 km away, is a UserError."""
+    from yachtsim.forces.errors import UserError
+
+    sec = scn.section("start")
+    if not sec:
+        return None
+    if origin is None:
+        from yachtsim.sim.logging import DEFAULT_ORIGIN_DEG
+
+        out = scn.section("outputs")
+        origin = (float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0])),
+                  float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1])))
+    ends = []
+    for end in ("pin", "committee"):
+        if f"{end}_m" in sec:
+            n, e = (float(x) for x in sec[f"{end}_m"])
+        else:
+            from yachtsim.logs.frames import geodetic_to_ned
+
+            lat, lon = (float(x) for x in sec[f"{end}_deg"])
+            if not (-90 <= lat <= 90 and -180 <= lon <= 360):
+                raise UserError(f"{scn.path}: start.{end}_deg = {sec[f'{end}_deg']}: [lat, lon] "
+                                "in degrees")
+            nn, ee, _ = geodetic_to_ned(lat, lon, 0.0, origin[0], origin[1], 0.0)
+            n, e = float(nn), float(ee)
+            if math.hypot(n, e) > 50_000:
+                raise UserError(f"{scn.path}: start.{end}_deg = {sec[f'{end}_deg']}: "
+                                f"{math.hypot(n, e) / 1000:.0f} km from the origin (outputs."
+                                "origin_lat_deg/origin_lon_deg); at most 50 km")
+        ends.append((n, e))
+    length = math.hypot(ends[1][0] - ends[0][0], ends[1][1] - ends[0][1])
+    if not 5.0 <= length <= 5000.0:
+        raise UserError(f"{scn.path}: start: the line is {length:.1f} m long; allowed 5 to "
+                        "5000 m")
+    return StartLine(ends[0], ends[1], float(sec.get("gun_s", 0.0)))
+
+
 def _course_normal(line: StartLine, twd_rad: float) -> np.ndarray:
     """Unit normal of the line pointing to the course side (towards the wind)."""
     d = np.array([line.committee_ne[0] - line.pin_ne[0], line.committee_ne[1] - line.pin_ne[1]])

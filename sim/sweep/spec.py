@@ -278,8 +278,8 @@ def _options(err: _Problems, task: str | None, opts: Any) -> dict[str, Any]:
         err(task, opts, f"must be a table [{task}]")
         return {}
     allowed = {"polar": ("tws_kn", "twa_deg", "mode"), "certificate": ("mode",),
-               "run": ("dt_s", "start_line_m", "gun_s"),
-               "manoeuvres": ("tws_kn", "kinds")}[task]
+               "run": ("dt_s",),
+               "manoeuvres": ("tws_kn", "kinds", "dt_s", "after_s")}[task]
     for k, v in opts.items():
         if k not in allowed:
             err(f"{task}.{k}", v, f"unknown key; allowed in [{task}]: " + ", ".join(allowed))
@@ -322,37 +322,43 @@ def _num(v: Any) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
 
 
-def _run_options(err: _Problems, opts: dict[str, Any]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
+def _dt(err: _Problems, field: str, opts: dict[str, Any], out: dict[str, Any]) -> None:
     if "dt_s" in opts:
         dt = opts["dt_s"]
         if not _num(dt) or not 0 < dt <= MAX_DT_S:
-            err("run.dt_s", dt, f"must be a number greater than 0 and at most {MAX_DT_S} s")
+            err(field, dt, f"must be a number greater than 0 and at most {MAX_DT_S} s")
         else:
             out["dt_s"] = float(dt)
-    line, gun = opts.get("start_line_m"), opts.get("gun_s")
-    if (line is None) != (gun is None):
-        err("run.start_line_m" if line is None else "run.gun_s", line if gun is None else gun,
-            "the start figures need both run.start_line_m and run.gun_s")
-    if line is not None:
-        ok = (isinstance(line, list) and len(line) == 2 and all(
-            isinstance(p, list) and len(p) == 2 and all(_num(x) for x in p) for p in line))
-        if not ok:
-            err("run.start_line_m", line, "must be the line's two ends [[north_m, east_m], "
-                "[north_m, east_m]]")
-        elif line[0] == line[1]:
-            err("run.start_line_m", line, "the two ends must differ")
-        else:
-            out["start_line_m"] = [[float(x) for x in p] for p in line]
-    if gun is not None:
-        if not _num(gun) or gun < 0:
-            err("run.gun_s", gun, "must be a time in seconds, at least 0")
-        else:
-            out["gun_s"] = float(gun)
+
+
+def _run_options(err: _Problems, opts: dict[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    _dt(err, "run.dt_s", opts, out)
     return out
 
 
 def _manoeuvre_options(err: _Problems, opts: dict[str, Any]) -> dict[str, Any]:
-    err("task", "manoeuvres", "not available yet: it needs the simulator's manoeuvre table "
-        "(sim), which this version does not have; use task = 'run' with a scenario")
-    return dict(opts)
+    from yachtsim.sim.manoeuvre_table import DEFAULT_TWS_KN, KINDS
+
+    out: dict[str, Any] = {"tws_kn": list(DEFAULT_TWS_KN), "kinds": list(KINDS),
+                           "dt_s": 0.05, "after_s": 60.0}
+    tws = opts.get("tws_kn", out["tws_kn"])
+    if not (isinstance(tws, list) and tws and all(_num(x) and 0 < x <= 40 for x in tws)):
+        err("manoeuvres.tws_kn", tws, "must be a list of wind speeds in (0, 40] kn")
+    else:
+        out["tws_kn"] = [float(x) for x in tws]
+    kinds = opts.get("kinds", out["kinds"])
+    if not (isinstance(kinds, list) and kinds and all(k in KINDS for k in kinds)
+            and len(set(kinds)) == len(kinds)):
+        err("manoeuvres.kinds", kinds, "must be a list of " + ", ".join(repr(k) for k in KINDS))
+    else:
+        out["kinds"] = list(kinds)
+    _dt(err, "manoeuvres.dt_s", opts, out)
+    if "after_s" in opts:
+        a = opts["after_s"]
+        if not _num(a) or not 10 <= a <= 600:
+            err("manoeuvres.after_s", a, "must be a number of seconds between 10 and 600 (the "
+                "time simulated after the manoeuvre)")
+        else:
+            out["after_s"] = float(a)
+    return out

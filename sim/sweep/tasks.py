@@ -6,9 +6,11 @@
 * ``certificate``: the ORC certificate grid, every handicap figure, and the certificate text
   (:func:`yachtsim.vpp.exports.certificate_text`) as a file of the variant.
 * ``run``: :func:`yachtsim.sim.api.execute` of the variant's scenario (one boat): the run's
-  summary, every gate and ``passed``; with ``start_line_m`` and ``gun_s`` the start figures
-  (distance to the line at the gun, positive behind it; speed at the gun; over the line at
-  the gun; when the line was crossed).
+  summary, every gate (``gate_<name>``, its measured ``gate_<name>_value``) and ``passed``;
+  with a ``[start]`` line in the scenario the start figures (:func:`start_figures`).
+* ``manoeuvres``: the simulator's manoeuvre table
+  (:func:`yachtsim.sim.manoeuvre_table.manoeuvre_table`) of the variant's boat: per kind and
+  TWS (``tack_distance_lost_m@12``) every figure of :data:`MANOEUVRE_FIGURES`.
 
 Column names put the TWS and TWA after an ``@``: ``beat_vmg_kn@12`` is the beat VMG at
 12 kn, ``speed_kn@12/52`` the speed at 12 kn and 52 deg. A point that did not converge is
@@ -142,44 +144,84 @@ def _run_task(v: Variant, options: dict[str, Any]) -> Outcome:
     for k, ok in gates.items():
         row[f"gate_{k}"] = ok
     row["passed"] = all(gates.values())
-    for k, gv in (getattr(result, "gate_values", None) or {}).items():
-        if isinstance(gv, dict) and "value" in gv:
-            row[f"gate_{k}_value"] = _scalar(gv["value"])
-    if "start_line_m" in options:
-        row.update(start_figures(result.records, options["start_line_m"], options["gun_s"]))
+    for k, gv in result.gate_values.items():
+        vals = np.asarray(gv.get("value"), dtype=float).reshape(-1)
+        if vals.size == 1:
+            row[f"gate_{k}_value"] = _scalar(vals[0])
+        else:  # two-valued gates (speed recovered: percent and seconds)
+            for j, x in enumerate(vals):
+                row[f"gate_{k}_value_{j}"] = _scalar(x)
+    from yachtsim.sim.live.start import start_line_from_scenario
+
+    line = start_line_from_scenario(v.scenario)
+    if line is not None:
+        row.update(start_figures(result.records, line))
     return Outcome(v.index, STATUS_OK, figures=row)
 
 
-def start_figures(rec: dict[str, Any], line: list[list[float]], gun_s: float
-                  ) -> dict[str, Any]:
-    """Distance to the start line at the gun (m, positive behind it), speed at the gun,
-    over the line at the gun, and the first time the boat was on the course side."""
+def start_figures(rec: dict[str, Any], line: Any) -> dict[str, Any]:
+    """The start of a run against the scenario's ``[start]`` line
+    (:class:`yachtsim.sim.live.start.StartLine`): the distance to the line at the gun
+    (:func:`~yachtsim.sim.live.start.line_status`, positive behind it; interpolated to the gun
+    time), the speed at the gun, over the line at the gun and the time of the start (both
+    from :class:`~yachtsim.sim.live.start.StartWatch`: a boat over at the gun starts only
+    after dipping back), and how late the start was."""
     from yachtsim.forces.constants import DEG
-    from yachtsim.sim.losses import distance_to_line
+    from yachtsim.sim.live.start import StartWatch, line_status
 
-    t = np.asarray(rec["t_s"], float).reshape(len(rec["t_s"]), -1)[:, 0]
-    north = np.asarray(rec["north_m"], float).reshape(t.size, -1)[:, 0]
-    east = np.asarray(rec["east_m"], float).reshape(t.size, -1)[:, 0]
-    speed = np.asarray(rec["speed_kn"], float).reshape(t.size, -1)[:, 0]
-    twd0 = float(np.asarray(rec["twd_deg"], float).reshape(t.size, -1)[0, 0]) * DEG
-    dist = distance_to_line(north, east, line[0], line[1], twd0)
+    def col(key: str) -> np.ndarray:
+        a = np.asarray(rec[key], float)
+        return a.reshape(a.shape[0], -1)[:, 0]
+
+    t, north, east, vn, ve = (col(k) for k in ("t_s", "north_m", "east_m", "vn_ms", "ve_ms"))
+    speed = col("speed_kn")
+    twd0 = float(col("twd_deg")[0]) * DEG  # the line is laid for the wind at the start
+    gun = line.gun_s
     out: dict[str, Any] = {"to_line_at_gun_m": None, "speed_at_gun_kn": None,
-                           "over_at_gun": None}
-    if t[0] <= gun_s <= t[-1]:
-        d_gun = float(np.interp(gun_s, t, dist))
-        out["to_line_at_gun_m"] = d_gun
-        out["speed_at_gun_kn"] = float(np.interp(gun_s, t, speed))
-        out["over_at_gun"] = d_gun < 0.0
-    over = np.flatnonzero(dist <= 0.0)
-    if over.size == 0:
-        out["line_crossed_s"] = None
-    elif over[0] == 0:
-        out["line_crossed_s"] = float(t[0])
-    else:
-        k = int(over[0])
-        frac = dist[k - 1] / (dist[k - 1] - dist[k])
-        out["line_crossed_s"] = float(t[k - 1] + frac * (t[k] - t[k - 1]))
+                           "over_at_gun": None, "started_s": None, "start_late_s": None}
+    if t[0] <= gun <= t[-1]:
+        at = {k: float(np.interp(gun, t, a)) for k, a in
+              (("n", north), ("e", east), ("vn", vn), ("ve", ve))}
+        out["to_line_at_gun_m"] = line_status(line, gun, at["n"], at["e"], at["vn"], at["ve"],
+                                              twd0)["to_line_m"]
+        out["speed_at_gun_kn"] = float(np.interp(gun, t, speed))
+    watch = StartWatch(line)
+    state: dict[str, Any] = {}
+    for i in range(t.size):
+        d = line_status(line, float(t[i]), float(north[i]), float(east[i]), float(vn[i]),
+                        float(ve[i]), twd0)["to_line_m"]
+        state = watch.update(float(t[i]), d)
+        if state["gun_fired"] and out["over_at_gun"] is None:
+            out["over_at_gun"] = bool(state["ocs"])  # judged at the first sample of the gun
+    if state.get("started_s") is not None:
+        out["started_s"] = float(state["started_s"])
+        out["start_late_s"] = float(state["started_s"] - gun)
     return out
+
+
+def _manoeuvre_task(v: Variant, options: dict[str, Any]) -> Outcome:
+    from yachtsim.sim.manoeuvre_table import manoeuvre_table
+
+    recs = manoeuvre_table(v.boat, options["tws_kn"], options["kinds"],
+                           dt_s=options["dt_s"], after_s=options["after_s"])
+    row: dict[str, Any] = {"boat_name": v.boat.name}
+    failed = 0
+    for r in recs:
+        cell = f"@{_label(r['tws_kn'])}"
+        kind = r["kind"]
+        row[f"{kind}_sail_set{cell}"] = r.get("sail_set")
+        for key in MANOEUVRE_FIGURES:
+            row[f"{kind}_{key}{cell}"] = _scalar(r.get(key))
+        row[f"{kind}_error{cell}"] = r.get("error")
+        failed += "error" in r
+    row["n_failed_manoeuvres"] = failed
+    return Outcome(v.index, STATUS_OK, figures=row)
+
+
+MANOEUVRE_FIGURES = ("entry_speed_kn", "entry_twa_deg", "heading_change_s", "min_speed_pct",
+                     "distance_lost_m", "distance_lost_boat_lengths", "time_lost_s",
+                     "peak_heel_above_steady_deg", "peak_rudder_deg", "overshoot_deg",
+                     "settle_s", "final_speed_pct")
 
 
 def run_variant(task: str, options: dict[str, Any], v: Variant) -> Outcome:
@@ -191,6 +233,8 @@ def run_variant(task: str, options: dict[str, Any], v: Variant) -> Outcome:
             return _polar_task(v, options, certificate=task == "certificate")
         if task == "run":
             return _run_task(v, options)
+        if task == "manoeuvres":
+            return _manoeuvre_task(v, options)
         raise ValueError(f"task {task!r} is not available")
     except UserError as exc:
         return Outcome(v.index, STATUS_ERROR, error=" ".join(exc.problems))

@@ -20,6 +20,7 @@ from typing import Any
 from yachtsim.forces.boat import Boat, boat_from_dict
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.files import read_user_text
+from yachtsim.sim.live.start import start_line_from_scenario
 from yachtsim.sim.scenario import Scenario, scenario_from_dict
 from yachtsim.sim.sweep.design import points
 from yachtsim.sim.sweep.names import parse_name, set_value
@@ -121,6 +122,7 @@ def _run_variant(spec: SweepSpec, params: dict[str, Any], parsed: dict[str, Any]
     if "boat" in params:
         data["boat"] = str(fleet[params["boat"]]) if fleet else params["boat"]
     scn = scenario_from_dict(data, spec.base)
+    start_line_from_scenario(scn)  # the [start] line's own checks, as yachtsim live makes them
     boat_values = {k: v for k, v in params.items() if k.startswith("boat.")}
     boat = _boat(scn.boat_path, boat_values, parsed, files, boats, skip=1)
     return scn, boat

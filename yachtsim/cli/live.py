@@ -124,37 +124,6 @@ def _check_args(args: argparse.Namespace) -> None:
             raise UserError(f"--mmsi = {args.mmsi}: {exc}") from None
 
 
-def _start_line(scn: Any, origin: tuple[float, float]) -> Any:
-    from yachtsim.forces.errors import UserError
-    from yachtsim.logs.frames import geodetic_to_ned
-    from yachtsim.sim.live.start import StartLine
-
-    sec = scn.section("start")
-    if not sec:
-        return None
-    ends = []
-    for end in ("pin", "committee"):
-        if f"{end}_m" in sec:
-            n, e = (float(x) for x in sec[f"{end}_m"])
-        else:
-            lat, lon = (float(x) for x in sec[f"{end}_deg"])
-            if not (-90 <= lat <= 90 and -180 <= lon <= 360):
-                raise UserError(f"{scn.path}: start.{end}_deg = {sec[f'{end}_deg']}: [lat, lon] "
-                                "in degrees")
-            nn, ee, _ = geodetic_to_ned(lat, lon, 0.0, origin[0], origin[1], 0.0)
-            n, e = float(nn), float(ee)
-            if math.hypot(n, e) > 50_000:
-                raise UserError(f"{scn.path}: start.{end}_deg = {sec[f'{end}_deg']}: "
-                                f"{math.hypot(n, e) / 1000:.0f} km from the origin (outputs."
-                                "origin_lat_deg/origin_lon_deg); at most 50 km")
-        ends.append((n, e))
-    length = math.hypot(ends[1][0] - ends[0][0], ends[1][1] - ends[0][1])
-    if not 5.0 <= length <= 5000.0:
-        raise UserError(f"{scn.path}: start: the line is {length:.1f} m long; allowed 5 to "
-                        "5000 m")
-    return StartLine(ends[0], ends[1], float(sec.get("gun_s", 0.0)))
-
-
 def run(args: argparse.Namespace) -> int:
     import signal
     import time
@@ -195,11 +164,6 @@ def run(args: argparse.Namespace) -> int:
     sim = setup.sim
     horizon = args.duration if args.duration else 6 * 3600.0
     sim.env.wind = wind_from_section(scn.section("wind"), scn.seed, horizon)
-    ini = scn.section("initial")
-    if ini.get("mode", "steady") == "steady":  # place the steady boat where the file says
-        for i, key in ((0, "north_m"), (1, "east_m")):
-            if key in ini and abs(float(sim.state.eta[0, i])) < 1e-9:
-                sim.state.eta[:, i] += float(ini[key])
     out = scn.section("outputs")
     origin = (float(out.get("origin_lat_deg", DEFAULT_ORIGIN_DEG[0])),
               float(out.get("origin_lon_deg", DEFAULT_ORIGIN_DEG[1])))
@@ -218,7 +182,9 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{args.from_log}: {exc}") from None
         origin, epoch_s = rp.origin_deg, rp.epoch_s
         notes += rp.notes
-    line = _start_line(scn, origin)
+    from yachtsim.sim.live.start import start_line_from_scenario
+
+    line = start_line_from_scenario(scn, origin)
     role = "follower" if args.follow else "master"
     mmsi = args.mmsi or DEFAULT_MMSI[role]
     name = args.name or (f"{setup.boat.name} {'2' if args.follow else '1'}" if args.peer

@@ -252,8 +252,13 @@ def _quiet_dask() -> None:
 def _headline(spec: Any, table: Any) -> list[str]:
     cols = list(table.columns)
     if spec.task == "run":
-        want = ["to_line_at_gun_m", "speed_at_gun_kn", "over_at_gun", "distance_lost_m",
-                "time_lost_s", "passed"]
+        want = (["to_line_at_gun_m", "speed_at_gun_kn", "over_at_gun", "start_late_s"]
+                if "to_line_at_gun_m" in cols else
+                ["distance_lost_m", "time_lost_s", "peak_heel_deg", "passed"])
+    elif spec.task == "manoeuvres":
+        t = f"{12.0 if 12.0 in spec.options['tws_kn'] else spec.options['tws_kn'][0]:g}"
+        want = [f"{k}_{f}@{t}" for k in spec.options["kinds"]
+                for f in ("distance_lost_boat_lengths", "min_speed_pct")]
     else:
         tws = spec.options.get("tws_kn", [12.0])
         t = f"{12.0 if 12.0 in tws else tws[0]:g}"
