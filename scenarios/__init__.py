@@ -52,6 +52,16 @@ def _find(text: str, items: list[Shipped]) -> Path | None:
     return None
 
 
+def shipped_sweeps() -> list[Shipped]:
+    """Every shipped sweep file (``scenarios/sweeps/*.toml``, for ``yachtsim sweep``)."""
+    return [_entry(p, p.stem) for p in sorted((ROOT / "sweeps").glob("*.toml"))]
+
+
+def find_sweep(text: str) -> Path | None:
+    """The shipped sweep called ``text`` (``rig-height``, ``fleet``, ``start``), else None."""
+    return _find(text, shipped_sweeps())
+
+
 def find_scenario(text: str) -> Path | None:
     """The shipped scenario called ``text`` (``tack``, ``5-zigzag``), else None."""
     return _find(text, shipped_scenarios())

@@ -166,11 +166,11 @@ rig.p_m = [16.0, -1.0, 17.0]
     # 12 variants: with p_m = 16 or 17, hlp_m = 5 and e_m = 5.6 pass, every other fails
     assert len(lines) == 10, lines
     assert "variant 1 (rig.p_m = 16.0, headsails[0].hlp_m = 5.0, rig.e_m = -2.0)" in lines[0]
-    assert "yd41.toml: rig.e_m = -2.0: must be greater than 0 m" in lines[0]
-    assert "variant 2 " in lines[1] and "headsails[0].hlp_m = 30.0: must not exceed HLU" \
-        in lines[1]
+    # the loader's own message, after the variant's (its wording is the loader's)
+    assert "yd41.toml: rig.e_m = -2.0: must be" in lines[0]
+    assert "variant 2 " in lines[1] and "yd41.toml: headsails[0].hlp_m = 30.0: " in lines[1]
     assert "variant 4 " in lines[3] and "rig.p_m = -1.0" in lines[3]
-    assert "rig.p_m = -1.0: must be greater" in lines[4] and "; " in lines[4]  # two on a line
+    assert "rig.p_m = -1.0: must" in lines[4] and "; " in lines[4]  # two problems, one line
     assert not (tmp_path / "r.csv").exists() and not journal_dir(tmp_path / "r.csv").exists()
 
 
@@ -201,19 +201,34 @@ base = "@BOATS@/yd41.toml"
 [parameters]
 rig.p_m = [17.25]
 "headsails[0].hlp_m" = [5.1]
-"keel.ballast_kg" = [2900.0]
+"keel.ballast_kg" = [1200.0]
 ''')
     (v,) = build_variants(load_sweep(p))
     data = tomllib.loads(YD41.read_text())
     data["rig"]["p_m"] = 17.25
     data["headsails"][0]["hlp_m"] = 5.1
-    data["keel"]["ballast_kg"] = 2900.0
+    data["keel"]["ballast_kg"] = 1200.0
     edited = tmp_path / "yd41.toml"
     edited.write_text(dumps_toml(data))
     f = load_boat(edited)
     assert v.boat.rig == f.rig and v.boat.headsails == f.headsails and v.boat.keel == f.keel
     assert v.boat.source_file == str(YD41)  # relative paths in the boat resolve as in the base
-    assert v.params == {"rig.p_m": 17.25, "headsails[0].hlp_m": 5.1, "keel.ballast_kg": 2900.0}
+    assert v.params == {"rig.p_m": 17.25, "headsails[0].hlp_m": 5.1, "keel.ballast_kg": 1200.0}
+    assert v.warnings == ()
+
+
+def test_the_loaders_warnings_go_with_each_variant(tmp_path, capsys):
+    p = _sweep(tmp_path, '''task = "polar"
+base = "@BOATS@/yd41.toml"
+[parameters]
+"keel.ballast_kg" = [1000.0, 2800.0, 3000.0]
+''')
+    vs = build_variants(load_sweep(p))
+    assert vs[0].warnings == ()
+    assert len(vs[1].warnings) == 1 and "keel.ballast_kg = 2800" in vs[1].warnings[0]
+    assert main(["sweep", str(p), "--check"]) == 0
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln]
+    assert len(err) == 2 and err[0].startswith("yachtsim: warning: variant 1: ")
 
 
 def test_run_variants_set_the_scenario_and_its_boat(tmp_path):
@@ -249,6 +264,14 @@ def test_fleet_is_every_boat_file_of_the_folder():
     assert [Path(v.boat.source_file).name for v in vs] == names
 
 
+def test_shipped_sweeps_by_name(capsys):
+    assert main(["sweep", "rig-height", "--check"]) == 0
+    assert "rig-height: task polar, design zip, 11 variants" in capsys.readouterr().out
+    assert main(["sweep", "rig-hieght", "--check"]) == 2
+    (line,) = _errors(capsys)
+    assert "no such sweep file or shipped sweep" in line and "rig-height" in line
+
+
 def test_shipped_sweeps_are_valid():
     files = sorted(SWEEPS.glob("*.toml"))
     assert {p.stem for p in files} >= {"rig-height", "fleet", "start"}
@@ -277,6 +300,7 @@ def test_csv_and_parquet_round_trip_with_metadata(tmp_path):
         back = read_table(tmp_path / name)
         assert back.columns == t.columns, name
     assert read_table(tmp_path / "r.parquet").meta == t.meta
+    assert read_table(tmp_path / "r.csv").meta == t.meta
     # identical inputs, identical bytes (nothing depends on the time)
     first = (tmp_path / "r.parquet").read_bytes()
     write_table(t, tmp_path / "r.parquet")

@@ -197,8 +197,8 @@ def test_resume_after_a_kill_recomputes_nothing_done(sweep_file, serial_csv, tmp
     out = tmp_path / "r.csv"
     journal = journal_dir(out)
     base = ["sweep", str(sweep_file), "-o", str(out), "--chunk", "1"]
-    # 1. SIGTERM: a clean stop, the journal kept, exit 130
-    assert _start_and_stop(base + ["--serial"], journal, 2, signal.SIGTERM) == 130
+    # 1. SIGTERM: a clean stop, the journal kept, exit 128 + 15
+    assert _start_and_stop(base + ["--serial"], journal, 2, signal.SIGTERM) == 143
     first = _chunks(journal)
     assert len(first) >= 2 and not out.exists()
     # 2. resumed, then killed outright (the process group, cluster included)

@@ -42,7 +42,7 @@ SAMPLED = ("lhs", "random")
 DISTRIBUTIONS = ("uniform", "normal", "integers", "choice")
 RANGE_KEYS = ("from", "to", "step", "n")
 SPEC_KEYS = frozenset(("values", *RANGE_KEYS, *DISTRIBUTIONS))
-MAX_VARIANTS = 1_000_000
+MAX_VARIANTS = 100_000  # every variant is built (and held) before the sweep runs
 
 
 @dataclass(frozen=True)

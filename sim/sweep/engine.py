@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import os
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -120,9 +121,11 @@ def open_engine(scheduler: str | None = None, workers: int | None = None,
             dash: str | None = "127.0.0.1:8787"
         except ImportError:
             dash = None
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=dash,
-                               silence_logs=logging.ERROR)
+        with warnings.catch_warnings():  # port 8787 taken: Dask picks another, said below
+            warnings.filterwarnings("ignore", message=".*already in use")
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=dash,
+                                   silence_logs=logging.ERROR)
         try:
             client = Client(cluster)
             try:

@@ -3,7 +3,8 @@
 Columns: ``variant`` (the index), ``sample`` (the draw, for ``lhs`` / ``random`` designs),
 the varied parameters (by their dotted names, in the sweep file's order; lists and tables as
 JSON text), ``status`` (``ok`` or ``error``), ``error`` (the message of a failed variant),
-then the task's figures (:mod:`.tasks`). Rows are sorted by variant index. Missing values
+``warnings`` (what the loaders and the task warned about for this variant), then the task's
+figures (:mod:`.tasks`). Rows are sorted by variant index. Missing values
 (a failed variant, a point that did not converge) are null in Parquet and empty in CSV.
 
 The sweep file's text, its path, the task, the design and the software version go into the
@@ -72,6 +73,7 @@ def assemble(spec: Any, variants: list[Any], outcomes: dict[int, dict[str, Any]]
         cols[name] = []
     cols["status"] = []
     cols["error"] = []
+    cols["warnings"] = []
     figures: dict[str, None] = {}
     ordered = sorted(variants, key=lambda v: v.index)
     for v in ordered:
@@ -92,11 +94,13 @@ def assemble(spec: Any, variants: list[Any], outcomes: dict[int, dict[str, Any]]
             cols[name].append(_cell(v.params[name]))
         cols["status"].append(o["status"])
         cols["error"].append(o.get("error"))
+        said = list(v.warnings) + [w for w in o.get("warnings") or [] if w not in v.warnings]
+        cols["warnings"].append("; ".join(said) or None)
         figs = o.get("figures", {})
         for k in figures:
             key = k[7:] if k.startswith("result.") and k[7:] in clash else k
             cols[k].append(_cell(figs.get(key)))
-    return Table(cols, dict(meta), {"status": "str", "error": "str"})
+    return Table(cols, dict(meta), {"status": "str", "error": "str", "warnings": "str"})
 
 
 # -------------------------------------------------------------------------- writing
@@ -126,7 +130,7 @@ def _text(v: Any, kind: str) -> str:
 def csv_text(t: Table) -> str:
     buf = io.StringIO()
     for k, v in t.meta.items():
-        for i, line in enumerate(str(v).splitlines() or [""]):
+        for i, line in enumerate(str(v).split("\n")):
             buf.write(f"# {k}: {line}\n" if i == 0 else f"#   {line}\n")
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(list(t.columns))
@@ -186,6 +190,16 @@ def read_table(path: str | Path) -> Table:
         from yachtsim.forces.files import read_user_text
 
         text = read_user_text(p, "results file", ".csv", content="UTF-8 CSV")
+        meta: dict[str, str] = {}
+        key = None
+        for ln in text.splitlines():
+            if not ln.startswith("#"):
+                break
+            if ln.startswith("#   ") and key is not None:
+                meta[key] += "\n" + ln[4:]
+            elif ": " in ln:
+                key, _, val = ln[2:].partition(": ")
+                meta[key] = val
         lines = [ln for ln in text.splitlines() if not ln.startswith("#")]
         rows = list(csv.reader(lines))
         if not rows:
@@ -195,7 +209,7 @@ def read_table(path: str | Path) -> Table:
         for r in rows[1:]:
             for h, v in zip(head, r, strict=False):
                 cols[h].append(_parse(v))
-        return Table(cols, {})
+        return Table(cols, meta)
     raise UserError(f"{p}: results are .parquet or .csv files")
 
 

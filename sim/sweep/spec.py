@@ -18,13 +18,12 @@ the boat and scenario loaders (:mod:`.variants`).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.errors import UserError
-from yachtsim.forces.files import read_user_text
+from yachtsim.forces.files import parse_user_toml, read_user_text
 from yachtsim.sim.sweep.design import (
     DESIGNS,
     MAX_VARIANTS,
@@ -87,11 +86,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
     """Read and validate a sweep file (raises :class:`UserError`, one line per problem)."""
     p = Path(path)
     text = read_user_text(p, "sweep file", ".toml", content="UTF-8 TOML")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{p}: not valid TOML: {exc}") from None
-    return sweep_from_dict(data, p, text)
+    return sweep_from_dict(parse_user_toml(text, str(p)), p, text)
 
 
 def sweep_from_dict(data: dict[str, Any], path: Path, text: str = "") -> SweepSpec:

@@ -22,6 +22,7 @@ the others.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -41,15 +42,11 @@ class Outcome:
     error: str | None = None
     figures: dict[str, Any] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)  # e.g. the certificate text
+    warnings: list[str] = field(default_factory=list)  # raised while it ran
 
     def to_json(self) -> dict[str, Any]:
         return {"index": self.index, "status": self.status, "error": self.error,
-                "figures": self.figures, "files": self.files}
-
-    @classmethod
-    def from_json(cls, d: dict[str, Any]) -> Outcome:
-        return cls(index=int(d["index"]), status=str(d["status"]), error=d.get("error"),
-                   figures=dict(d.get("figures") or {}), files=dict(d.get("files") or {}))
+                "figures": self.figures, "files": self.files, "warnings": self.warnings}
 
 
 def _scalar(v: Any) -> Any:
@@ -225,7 +222,16 @@ MANOEUVRE_FIGURES = ("entry_speed_kn", "entry_twa_deg", "heading_change_s", "min
 
 
 def run_variant(task: str, options: dict[str, Any], v: Variant) -> Outcome:
-    """The variant's outcome; any failure becomes ``status = "error"`` with its message."""
+    """The variant's outcome; any failure becomes ``status = "error"`` with its message, and
+    the warnings raised on the way go with it (a worker prints nothing)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        out = _run_variant(task, options, v)
+    out.warnings = list(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
+    return out
+
+
+def _run_variant(task: str, options: dict[str, Any], v: Variant) -> Outcome:
     from yachtsim.forces.errors import UserError
 
     try:

@@ -12,14 +12,14 @@ such as an offsets file, which must be at the same path on the workers).
 from __future__ import annotations
 
 import copy
-import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.boat import Boat, boat_from_dict
 from yachtsim.forces.errors import UserError
-from yachtsim.forces.files import read_user_text
+from yachtsim.forces.files import read_user_toml
 from yachtsim.sim.live.start import start_line_from_scenario
 from yachtsim.sim.scenario import Scenario, scenario_from_dict
 from yachtsim.sim.sweep.design import points
@@ -36,15 +36,12 @@ class Variant:
     sample: int | None  # the draw number (lhs / random designs)
     boat: Boat
     scenario: Scenario | None = None  # run tasks
+    warnings: tuple[str, ...] = ()  # the loaders' warnings about this variant (plausibility)
 
 
 def _read_toml(path: Path, what: str, cache: dict[Path, dict[str, Any]]) -> dict[str, Any]:
     if path not in cache:
-        text = read_user_text(path, what, ".toml", content="UTF-8 TOML")
-        try:
-            cache[path] = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise UserError(f"{path}: not valid TOML: {exc}") from None
+        cache[path] = read_user_toml(path, what)
     return cache[path]
 
 
@@ -52,7 +49,7 @@ def build_variants(spec: SweepSpec) -> list[Variant]:
     """Every variant of ``spec`` in index order. Raises :class:`UserError` with one line per
     bad variant (at most :data:`MAX_BAD_SHOWN`, then a count)."""
     files: dict[Path, dict[str, Any]] = {}
-    boats: dict[tuple[Path, str], Boat] = {}  # unchanged boat files are built once
+    boats: dict[Path, tuple[Boat, list[Any]]] = {}  # unchanged boat files: built once
     fleet = dict(spec.fleet)
     out: list[Variant] = []
     bad: list[str] = []
@@ -61,15 +58,18 @@ def build_variants(spec: SweepSpec) -> list[Variant]:
                                   spec.samples, spec.seed)):
         params = {name: pt.params[name] for name in spec.parameter_names}
         try:
-            if spec.task in BOAT_TASKS:
-                path = fleet[params["boat"]] if fleet else spec.base
-                assert path is not None
-                boat = _boat(path, {k: v for k, v in params.items() if k != "boat"},
-                             parsed, files, boats)
-                out.append(Variant(i, params, pt.sample, boat))
-            else:
-                scn, boat = _run_variant(spec, params, parsed, fleet, files, boats)
-                out.append(Variant(i, params, pt.sample, boat, scn))
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                if spec.task in BOAT_TASKS:
+                    path = fleet[params["boat"]] if fleet else spec.base
+                    assert path is not None
+                    boat = _boat(path, {k: v for k, v in params.items() if k != "boat"},
+                                 parsed, files, boats)
+                    scn = None
+                else:
+                    scn, boat = _run_variant(spec, params, parsed, fleet, files, boats)
+            said = tuple(dict.fromkeys(str(w.message) for w in caught))
+            out.append(Variant(i, params, pt.sample, boat, scn, said))
         except UserError as exc:
             shown = ", ".join(f"{k} = {_short(v)}" for k, v in params.items())
             bad.append(f"{spec.path}: variant {i} ({shown}): " + "; ".join(exc.problems))
@@ -101,20 +101,25 @@ def _apply(data: dict[str, Any], values: dict[str, Any], parsed: dict[str, Any],
 
 
 def _boat(path: Path, values: dict[str, Any], parsed: dict[str, Any],
-          files: dict[Path, dict[str, Any]], boats: dict[tuple[Path, str], Boat],
+          files: dict[Path, dict[str, Any]], boats: dict[Path, tuple[Boat, list[Any]]],
           skip: int = 0) -> Boat:
     base = _read_toml(path, "boat file", files)
-    if not values:
-        key = (path, "")
-        if key not in boats:
-            boats[key] = boat_from_dict(base, str(path))
-        return boats[key]
+    if not values:  # the file as it is: built once, its warnings repeated for each variant
+        if path not in boats:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                boat = boat_from_dict(base, str(path))
+            boats[path] = (boat, [w.message for w in caught])
+        boat, said = boats[path]
+        for message in said:
+            warnings.warn(message, stacklevel=2)
+        return boat
     return boat_from_dict(_apply(base, values, parsed, skip), str(path))
 
 
 def _run_variant(spec: SweepSpec, params: dict[str, Any], parsed: dict[str, Any],
                  fleet: dict[str, Path], files: dict[Path, dict[str, Any]],
-                 boats: dict[tuple[Path, str], Boat]) -> tuple[Scenario, Boat]:
+                 boats: dict[Path, tuple[Boat, list[Any]]]) -> tuple[Scenario, Boat]:
     assert spec.base is not None
     base = _read_toml(spec.base, "scenario file", files)
     own = {k: v for k, v in params.items() if not k.startswith("boat.") and k != "boat"}

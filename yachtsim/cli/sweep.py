@@ -115,8 +115,9 @@ def run(args: argparse.Namespace) -> int:
 
     from yachtsim.sim.sweep import build_variants, load_sweep
 
-    spec = load_sweep(args.args[0])
+    spec = load_sweep(_sweep_file(args.args[0]))
     variants = build_variants(spec)
+    _print_warnings([(v.index, w) for v in variants for w in v.warnings], len(variants))
     output = _output_path(args, spec)
     if args.check:
         return _report_check(args, spec, variants, output)
@@ -125,6 +126,40 @@ def run(args: argparse.Namespace) -> int:
 
         need_dask()
     return _execute(args, spec, variants, output)
+
+
+def _print_warnings(said: list[tuple[int, str]], total: int, most: int = 5) -> None:
+    """The loaders' warnings, one line per distinct message with the variants it concerns."""
+    by: dict[str, list[int]] = {}
+    for i, w in said:
+        by.setdefault(w, []).append(i)
+    for k, (w, idx) in enumerate(by.items()):
+        if k == most:
+            print(f"yachtsim: warning: ... and {len(by) - most} more (the warnings column of "
+                  "the results has every variant's)", file=sys.stderr)
+            break
+        which = "every variant" if len(idx) == total else (
+            f"variant {idx[0]}" if len(idx) == 1 else f"{len(idx)} variants ({idx[0]}, "
+            f"{idx[1]}{', ...' if len(idx) > 2 else ''})")
+        print(f"yachtsim: warning: {which}: {w}", file=sys.stderr)
+
+
+def _sweep_file(text: str) -> str:
+    """A path, or the name of a shipped sweep (``rig-height``: scenarios/sweeps/)."""
+    if Path(text).exists():
+        return text
+    from yachtsim.scenarios import find_sweep
+
+    found = find_sweep(text)
+    if found is not None:
+        return str(found)
+    if "/" not in text and not text.endswith(".toml"):
+        from yachtsim.forces.errors import UserError
+        from yachtsim.scenarios import shipped_sweeps
+
+        names = ", ".join(s.name for s in shipped_sweeps())
+        raise UserError(f"{text!r}: no such sweep file or shipped sweep (shipped: {names})")
+    return text
 
 
 def _output_path(args: argparse.Namespace, spec: Any) -> Path:
@@ -147,7 +182,7 @@ def _output_path(args: argparse.Namespace, spec: Any) -> Path:
         return output
     if not args.output:
         output.parent.mkdir(exist_ok=True)
-    check_output_path(output, args.force)
+    check_output_path(output, args.force, inputs)
     for extra in outputs(spec, output)[1:]:
         if extra.exists() and not (args.force or args.resume):
             raise UserError(f"{extra}: already exists; pass --force to overwrite it")
@@ -181,18 +216,11 @@ def _report_check(args: argparse.Namespace, spec: Any, variants: list[Any],
 
 
 def _execute(args: argparse.Namespace, spec: Any, variants: list[Any], output: Path) -> int:
-    import signal
-
     from yachtsim.sim.sweep.engine import ChunkFailure, open_engine
     from yachtsim.sim.sweep.journal import journal_dir
     from yachtsim.sim.sweep.runner import execute
 
     _quiet_dask()
-
-    def on_term(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt
-
-    old = signal.signal(signal.SIGTERM, on_term)
     progress = _Progress(enabled=sys.stderr.isatty() and not args.json)
     t0 = time.perf_counter()
     engine_info: dict[str, Any] = {}
@@ -210,25 +238,24 @@ def _execute(args: argparse.Namespace, spec: Any, variants: list[Any], output: P
                 print(f"yachtsim sweep: note: {note}", file=sys.stderr)
             result = execute(spec, variants, output, engine, resume=args.resume,
                              force=args.force, chunk=args.chunk, progress=progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # Ctrl-C, or SIGTERM / SIGHUP (the CLI raises it for those)
         progress.close()
-        _left(journal_dir(output), len(variants), "interrupted")
-        return 130
+        _left(journal_dir(output), len(variants))
+        raise
     except ChunkFailure as exc:
         progress.close()
         print(f"yachtsim: error: a chunk of variants failed on the cluster: {exc}",
               file=sys.stderr)
-        _left(journal_dir(output), len(variants), "stopped")
+        _left(journal_dir(output), len(variants))
         return 1
     finally:
-        signal.signal(signal.SIGTERM, old)
         progress.close()
     wall = time.perf_counter() - t0
     _report(args, spec, result, engine_info, wall)
     return 1 if result.failed else 0
 
 
-def _left(folder: Path, total: int, what: str) -> None:
+def _left(folder: Path, total: int) -> None:
     import json
 
     n = 0
@@ -237,8 +264,8 @@ def _left(folder: Path, total: int, what: str) -> None:
             n += len(json.loads(p.read_text()).get("outcomes", []))
         except (OSError, ValueError):
             pass
-    print(f"yachtsim: {what}: {n} of {total} variants are in the journal {folder}; run the "
-          "same command with --resume to continue", file=sys.stderr)
+    print(f"yachtsim: {n} of {total} variants are in the journal {folder}; run the same "
+          "command with --resume to continue", file=sys.stderr)
 
 
 def _quiet_dask() -> None:
@@ -370,7 +397,7 @@ def _plot(args: argparse.Namespace) -> int:
         raise UserError(f"{out}: the chart is a PNG file (name it .png)")
     if out.resolve() == src.resolve():
         raise UserError(f"{out}: would overwrite the results file")
-    check_output_path(out, args.force)
+    check_output_path(out, args.force, [src])
     title = t.meta.get("name", src.stem)
     plot_png(t, out, x, ys, by=by, title=title)
     if args.json:
