@@ -346,3 +346,29 @@ def test_foxglove_port_in_use_is_a_user_error(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and f"--foxglove {port}: cannot start the server" in err[0]
     assert list(tmp_path.iterdir()) == []  # no log, no partial file
+
+
+@pytest.mark.slow
+def test_sigterm_ends_the_session_with_a_valid_log(tmp_path):
+    import signal
+
+    from yachtsim.logs.mcap_reader import read_run
+
+    rx = listener()
+    log = tmp_path / "t.mcap"
+    p = live(str(SCN / "steady-beat.toml"), "--nmea", f"udp://127.0.0.1:{rx.getsockname()[1]}",
+             "-o", str(log), "--json", stdout=subprocess.PIPE)
+    lines: list[tuple[float, str]] = []
+    deadline = time.monotonic() + 60
+    while sum(1 for _t, x in lines if x[3:6] == "RMC") < 3 and time.monotonic() < deadline:
+        select.select([rx], [], [], 0.1)
+        drain(rx, lines)
+    p.send_signal(signal.SIGTERM)
+    out, _ = p.communicate(timeout=30)
+    rx.close()
+    assert p.returncode == 128 + signal.SIGTERM
+    rep = json.loads(out)
+    assert rep["stop"] == "SIGTERM" and rep["duration_s"] >= 2.0 and rep["log"] == str(log)
+    run = read_run(log)
+    assert run.complete and "interrupted" in run.metadata
+    assert run.tracks["boat"]["t_s"][-1] >= 2.0
