@@ -8,6 +8,8 @@ Topics (``<boat>`` is the boat's name, default ``"boat"``):
   (WGS-84 from the configured origin, pymap3d), ``/<boat>/scene`` ``foxglove.SceneUpdate``.
 * ``/<boat>/state|controls|forces|wind|race``: JSON-schema channels (``yachtsim.State`` ...;
   ``race``: the start-line numbers of ``yachtsim live``).
+* ``/events`` ``foxglove.Log``: markers on the timeline (a replay's manoeuvres: ``name`` is the
+  boat, ``message`` the text); Foxglove's Log panel lists them and seeks to them.
 
 ``log_time = start_epoch_ns + round(t_s * 1e9)``; nothing reads the wall clock and
 compression is single-threaded, so identical calls give byte-identical files.
@@ -202,7 +204,8 @@ class RunWriter:
             from foxglove import channels as c
 
             cls = {"tf": c.FrameTransformChannel, "pose": c.PoseInFrameChannel,
-                   "fix": c.LocationFixChannel, "scene": c.SceneUpdateChannel}[kind]
+                   "fix": c.LocationFixChannel, "scene": c.SceneUpdateChannel,
+                   "log": c.LogChannel}[kind]
             ch = cls(topic, context=self._ctx)
             self._proto[(topic, kind)] = ch
         return ch
@@ -273,6 +276,10 @@ class RunWriter:
     def write_parts(self, boat: str, t_s: float, angles_rad: Mapping[str, float]) -> None:
         """``/tf`` ``<boat>`` -> ``<boat>/<part>``: each part rotated about body z at its pivot."""
         self._queue(t_s, "parts", boat, {str(k): float(v) for k, v in angles_rad.items()})
+
+    def write_event(self, boat: str, t_s: float, message: str, level: str = "info") -> None:
+        """A marker on the ``/events`` channel (``foxglove.Log``) at ``t_s``."""
+        self._queue(t_s, "event", boat, (str(message), level))
 
     def write_scene(self, boat: str, t_s: float, meshes: Sequence[Mesh | Sequence]) -> None:
         """``/<boat>/scene``: one SceneEntity (TriangleListPrimitive) per mesh, frame-locked."""
@@ -436,6 +443,14 @@ class RunWriter:
             elif kind == "scene":
                 self._proto_channel(f"/{boat}/scene", "scene").log(
                     self._scene_update(boat, ts, payload), log_time=t_ns)
+            elif kind == "event":
+                from foxglove.messages import Log, LogLevel
+
+                lvl = {"info": LogLevel.Info, "warning": LogLevel.Warning}.get(payload[1],
+                                                                             LogLevel.Info)
+                self._proto_channel("/events", "log").log(
+                    Log(timestamp=ts, level=lvl, message=payload[0], name=boat, file="",
+                        line=0), log_time=t_ns)
             elif kind == "static":
                 qx, qy, qz, qw = NED_TO_ENU_XYZW
                 tf.log(FrameTransform(timestamp=ts, parent_frame_id="map", child_frame_id="world",
@@ -508,9 +523,13 @@ class RunWriter:
 
 def write_run(path: str | os.PathLike[str], tracks: Mapping[str, Mapping[str, Any]], *,
               meshes: Mapping[str, Sequence[Mesh | Sequence]] | None = None,
+              events: Sequence[tuple[str, float, str]] = (),
               **writer_kwargs: Any) -> Path:
-    """Write whole runs (``{boat: track dict}``) to ``path`` at once (replays, batch runs)."""
+    """Write whole runs (``{boat: track dict}``) to ``path`` at once (replays, batch runs);
+    ``events`` are (boat, t_s, message) markers for the ``/events`` channel."""
     with RunWriter(path, **writer_kwargs) as w:
         for boat, track in tracks.items():
             w.write_track(boat, track, (meshes or {}).get(boat))
+        for boat, t_s, msg in sorted(events, key=lambda e: (e[1], e[0], e[2])):
+            w.write_event(boat, t_s, msg)
     return Path(path)

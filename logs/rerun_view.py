@@ -492,12 +492,14 @@ def log_run(rec: Any, tracks: Mapping[str, Mapping[str, Any]], *,
             meshes: Mapping[str, Sequence[Mesh | Sequence]] | None = None,
             origin_lat_deg: float = 0.0, origin_lon_deg: float = 0.0, origin_alt_m: float = 0.0,
             start_epoch_ns: int | None = None, sail_sets: Sequence[str] = (),
-            course: Mapping[str, Any] | None = None) -> None:
+            course: Mapping[str, Any] | None = None,
+            events: Sequence[tuple[str, float, str]] = ()) -> None:
     """Log whole runs ``{boat: track dict}`` (docs/logs.md) into a recording.
 
     ``sail_sets``: the names the ``controls.sail_set`` index refers to (``main+jib``...);
     ``course``: optional ``{"marks": {name: (north_m, east_m)}, "start_line": ((n, e), (n, e)),
-    "layline_twa_deg": beat angle}`` for the tactical view.
+    "layline_twa_deg": beat angle}`` for the tactical view; ``events`` (boat, t_s, message)
+    become ``TextLog`` entries at ``events/<boat>`` on the timelines (replay's manoeuvres).
     """
     origin = (float(origin_lat_deg), float(origin_lon_deg), float(origin_alt_m))
     several = len(tracks) > 1
@@ -509,13 +511,26 @@ def log_run(rec: Any, tracks: Mapping[str, Mapping[str, Any]], *,
                     sail_sets=sail_sets, colour_index=i)
         log_track_line(rec, boat, track, origin=origin, colour_index=i)
     log_surroundings(rec, tracks, origin=origin, course=course)
+    if events:
+        import rerun as rr
+
+        by_boat: dict[str, list[tuple[float, str]]] = {}
+        for boat, t_s, msg in events:
+            by_boat.setdefault(boat, []).append((float(t_s), str(msg)))
+        for boat, evs in sorted(by_boat.items()):
+            evs.sort()
+            rec.send_columns(f"events/{boat}",
+                             indexes=_times(rr, np.array([e[0] for e in evs]), start_epoch_ns),
+                             columns=rr.TextLog.columns(text=[e[1] for e in evs],
+                                                        level=["INFO"] * len(evs)))
 
 
 def save_run_rrd(path: str | os.PathLike[str], tracks: Mapping[str, Mapping[str, Any]], *,
                  meshes: Mapping[str, Sequence[Mesh | Sequence]] | None = None,
                  origin_lat_deg: float = 0.0, origin_lon_deg: float = 0.0,
                  start_epoch_ns: int | None = None, recording_id: str = "yachtsim-run",
-                 sail_sets: Sequence[str] = (), course: Mapping[str, Any] | None = None) -> Path:
+                 sail_sets: Sequence[str] = (), course: Mapping[str, Any] | None = None,
+                 events: Sequence[tuple[str, float, str]] = ()) -> Path:
     """Write an .rrd of whole runs with the default blueprint; returns the path."""
     origin = (float(origin_lat_deg), float(origin_lon_deg), 0.0)
     rec = open_recording(path, blueprint=run_blueprint_for(tracks, origin=origin, course=course),
@@ -523,7 +538,7 @@ def save_run_rrd(path: str | os.PathLike[str], tracks: Mapping[str, Mapping[str,
     try:
         log_run(rec, tracks, meshes=meshes, origin_lat_deg=origin_lat_deg,
                 origin_lon_deg=origin_lon_deg, start_epoch_ns=start_epoch_ns,
-                sail_sets=sail_sets, course=course)
+                sail_sets=sail_sets, course=course, events=events)
     finally:
         close_recording(rec)
     return Path(path)

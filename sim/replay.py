@@ -53,25 +53,27 @@ class ReplayError(ValueError):
 
 
 # ---------------------------------------------------------------------------------- time
-def parse_time(text: str, track: Track) -> float:
+def parse_time(text: str, track: Track, opt: str = "--branch-at") -> float:
     """TIME as seconds from the start of the log, or an ISO-8601 time (UTC if no offset)."""
     s = str(text).strip()
     try:
         t = float(s)
+        if not math.isfinite(t):
+            raise ReplayError(f"{opt} = {text}: not a time")
     except ValueError:
         try:
             iso = s[:-1] + "+00:00" if s.endswith("Z") else s
             dt = datetime.fromisoformat(iso)
-        except ValueError:
+            if dt.tzinfo is None:
+                dt = dt.replace(tzinfo=UTC)
+            t = dt.timestamp() - track.epoch_s
+        except (ValueError, OverflowError):
             raise ReplayError(
-                f"--branch-at = {text}: expected seconds from the log start or an ISO-8601 "
+                f"{opt} = {text}: expected seconds from the log start or an ISO-8601 "
                 "UTC time such as 2024-05-08T15:40:00Z") from None
-        if dt.tzinfo is None:
-            dt = dt.replace(tzinfo=UTC)
-        t = dt.timestamp() - track.epoch_s
     if not (track.t_s[0] <= t <= track.t_s[-1]):
         raise ReplayError(
-            f"--branch-at = {text}: outside the log (0 to {track.t_s[-1]:.0f} s, "
+            f"{opt} = {text}: outside the log (0 to {track.t_s[-1]:.0f} s, "
             f"{_iso(track.epoch_s)} to {_iso(track.epoch_s + track.t_s[-1])})")
     return float(t)
 
@@ -297,9 +299,11 @@ def compare_tracks(
     boat_length_m: float, course_deg: float | None = None,
     start_line: tuple[tuple[float, float], tuple[float, float]] | None = None,
     gun_s: float | None = None, every_s: float = 5.0,
+    mark: tuple[float, float] | None = None,
 ) -> dict[str, Any]:
     """Simulated minus recorded, over the simulated times (both dicts: t_s, north_m, east_m
-    on the same timeline). ``start_line`` as two (north, east) points."""
+    on the same timeline). ``start_line`` as two (north, east) points; ``mark`` a (north,
+    east) point: the gain towards it is how much closer the simulated boat is."""
     t = sim["t_s"]
     rn = np.interp(t, rec["t_s"], rec["north_m"])
     re_ = np.interp(t, rec["t_s"], rec["east_m"])
@@ -329,6 +333,15 @@ def compare_tracks(
         out["course_gained_boat_lengths"] = float(g_c[-1] / boat_length_m)
         for row, i in zip(series, sel, strict=True):
             row["course_gained_m"] = float(g_c[i])
+    if mark is not None:
+        d_rec = np.hypot(rn - mark[0], re_ - mark[1])
+        d_sim = np.hypot(sim["north_m"] - mark[0], sim["east_m"] - mark[1])
+        g_m = d_rec - d_sim
+        out["mark_gained_m"] = float(g_m[-1])
+        out["mark_gained_boat_lengths"] = float(g_m[-1] / boat_length_m)
+        out["mark_distance_m"] = float(d_sim[-1])
+        for row, i in zip(series, sel, strict=True):
+            row["mark_gained_m"] = float(g_m[i])
     out["series"] = series
     if start_line is not None and gun_s is not None:
         p1, p2 = start_line
@@ -356,6 +369,8 @@ class BranchResult:
     comparison: dict[str, Any]
     initial: dict[str, float]
     notes: list[str] = field(default_factory=list)
+    baseline: BranchResult | None = None  # the same boat from the same instant, BASELINE
+    vs_baseline: dict[str, Any] | None = None  # this branch minus the baseline
 
 
 def _rudder_at(track: Track | None, t0_s: float) -> float:
@@ -418,6 +433,7 @@ def branch(
     course_deg: float | None = None,
     start_line_latlon: tuple[float, float, float, float] | None = None,
     gun_s: float | None = None, boat_length_m: float | None = None,
+    mark_latlon: tuple[float, float] | None = None,
 ) -> BranchResult:
     """Simulate from the estimated state at ``t0_s`` (see the module docstring)."""
     try:
@@ -501,7 +517,9 @@ def branch(
     simd["pose.pitch_rad"] = np.radians(simd.get("pitch_deg", np.zeros(len(rows))))
     simd["pose.yaw_rad"] = np.radians(simd.get("heading_deg", np.zeros(len(rows))))
     rec = recorded_run_track(track, est)
-    loa = boat_length_m or _boat_length(boat)
+    from yachtsim.sim.branch_boat import boat_length
+
+    loa = boat_length_m or boat_length(boat)
     line = None
     if start_line_latlon is not None:
         from yachtsim.sim.estimation.kalman import to_local_ned
@@ -510,15 +528,54 @@ def branch(
         lo = np.array([start_line_latlon[1], start_line_latlon[3]])
         n_, e_, _ = to_local_ned(la, lo, (est.origin_lat_deg, est.origin_lon_deg))
         line = ((float(n_[0]), float(e_[0])), (float(n_[1]), float(e_[1])))
+    mk = _local(est, mark_latlon)
     comp = compare_tracks(rec, simd, twd0, abs(nav["twa_rad"]) < math.pi / 2, loa, course_deg,
-                          line, gun_s)
+                          line, gun_s, mark=mk)
     return BranchResult(t0_s, whatif, simd, comp, nav, notes)
 
 
-def _boat_length(boat: Any) -> float:
-    hull = getattr(boat, "hull", None)
-    for name in ("loa_m", "lwl_m"):
-        v = getattr(hull, name, None)
-        if v:
-            return float(v)
-    return 10.0
+def _local(est: EstimatedState, latlon: tuple[float, float] | None
+           ) -> tuple[float, float] | None:
+    if latlon is None:
+        return None
+    from yachtsim.sim.estimation.kalman import to_local_ned
+
+    n_, e_, _ = to_local_ned(np.array([latlon[0]]), np.array([latlon[1]]),
+                             (est.origin_lat_deg, est.origin_lon_deg))
+    return float(n_[0]), float(e_[0])
+
+
+BASELINES = ("keep-heading", "keep-twa")
+
+
+def branch_with_baseline(
+    track: Track, est: EstimatedState, boat: Any, t0_s: float, whatif: str,
+    baseline: str = "keep-heading", **kw: Any,
+) -> BranchResult:
+    """`branch` and, from the same instant with the same boat, a baseline: ``keep-heading``
+    (the recorded heading, turns and all: the simulated boat doing what the recorded one
+    did) or ``keep-twa`` (holding the TWA of the instant). ``vs_baseline`` is the what-if
+    minus the baseline along the wind (and the course / mark when given): the boat model's
+    own error against the recording cancels there, since both runs share it."""
+    res = branch(track, est, boat, t0_s, whatif, **kw)
+    b = baseline.strip().lower()
+    if b not in BASELINES:
+        raise ReplayError(f"--baseline {baseline}: allowed {', '.join(BASELINES)}")
+    bw = "keep-heading" if b == "keep-heading" else "twa:" + (
+        f"{math.degrees(res.initial['twa_rad']):+.3f}")
+    if whatif.strip().lower() == bw:
+        res.baseline = None
+        res.vs_baseline = None
+        res.notes.append(f"the what-if is the baseline ({baseline}): nothing to compare")
+        return res
+    base = branch(track, est, boat, t0_s, bw, **kw)
+    res.baseline = base
+    rec = {"t_s": base.track["t_s"], "north_m": base.track["north_m"],
+           "east_m": base.track["east_m"]}
+    mk = _local(est, kw.get("mark_latlon"))
+    res.vs_baseline = compare_tracks(
+        rec, res.track, float(np.radians(res.comparison["twd_deg"])),
+        res.comparison["along"].startswith("upwind"), res.comparison["boat_length_m"],
+        kw.get("course_deg"), mark=mk)
+    res.vs_baseline["baseline"] = baseline
+    return res

@@ -152,7 +152,10 @@ def test_gybe_detection():
 
 
 def test_real_tallinn_excerpt_estimates_and_reports_the_bad_compass():
-    track, _ = import_log(DATA / "tallinn-2024-05-08-excerpt.csv")
+    raw, _ = import_log(DATA / "tallinn-2024-05-08-excerpt.csv")
+    est_raw = estimate_state(raw)
+    # its wind runs ~48 s early (test_offsets): with that applied the tacks are clean
+    track, _ = import_log(DATA / "tallinn-2024-05-08-excerpt.csv", time_offsets={"wind": 48.0})
     est = estimate_state(track)
     assert est.heading_source == "cog"
     assert any("compass ignored" in w for w in est.warnings)
@@ -161,9 +164,10 @@ def test_real_tallinn_excerpt_estimates_and_reports_the_bad_compass():
     assert [m.kind for m in mans] == ["tack", "tack"]
     assert 940 < mans[0].t_s < 960
     assert np.all(np.isfinite(est.north_m))
-    # the log's own true wind (computed from AWA, AWS and SOG) is reproduced
-    assert np.nanmedian(np.abs(est.tws_mps - track.tws_mps)) / KN < 0.05
-    assert math.degrees(np.nanmedian(np.abs(_ang(est.twa_rad - track.twa_rad)))) < 0.5
+    # the log's own true wind (computed by its logger from AWA, AWS and SOG as they were
+    # logged, offset and all) is reproduced from the same raw columns
+    assert np.nanmedian(np.abs(est_raw.tws_mps - raw.tws_mps)) / KN < 0.05
+    assert math.degrees(np.nanmedian(np.abs(_ang(est_raw.twa_rad - raw.twa_rad)))) < 0.5
 
 
 def test_merrimac_at_the_dock_is_estimated_without_crash():
@@ -196,7 +200,7 @@ def test_track_made_by_our_simulator_is_recovered():
     assert _rms(est.east_m - tru["east_m"]) < 1.0
     assert math.degrees(_rms(_ang(est.hdg_rad - tru["hdg_rad"]))) < 1.0
     assert math.degrees(_rms(est.yaw_rate_rps - tru["yaw_rate_rps"])) < 1.0
-    assert _rms(est.u_mps - tru["stw_mps"]) / KN < 0.1
+    assert _rms(est.u_mps - tru["u_mps"]) / KN < 0.1
     assert math.degrees(_rms(est.beta_rad - tru["beta_rad"])) < 2.0  # truth 7 deg rms
     assert abs(np.median(est.current_n_mps)) < 0.08 and abs(np.median(est.current_e_mps)) < 0.08
     assert abs(np.mean(est.tws_mps - tru["tws_mps"]) / KN) < 0.7

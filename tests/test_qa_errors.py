@@ -121,7 +121,7 @@ CASES = [
                                         str(t / "out.txt")],
      "--rerun = {t}/out.txt: the recording must end in .rrd"),
     ("replay folder", lambda t: ["replay", str(_folder(t))],
-     "{t}/afolder: is a folder; give a log file (.nmea, .csv, .gpx, .mcap)"),
+     "{t}/afolder: is a folder; give a log (.nmea, .csv, .gpx, .mcap, candump)"),
     ("replay corrupt mcap", lambda t: ["replay", str(_binary(t, "c.mcap"))],
      "{t}/c.mcap: not an MCAP file"),
     ("replay binary nmea", lambda t: ["replay", str(_binary(t, "j.nmea"))],

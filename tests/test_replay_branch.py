@@ -244,4 +244,6 @@ def test_cli_branch_with_start_line_and_opponent(standin, tmp_path, capsys):
     rc = main(["replay", str(p), "--branch-at", "30", "--whatif", "tack", "--duration", "10"])
     assert rc == 0
     text = capsys.readouterr().out
-    assert "branch at 30.0 s, tack:" in text and "boat lengths" in text
+    assert "branch at 30.0 s, tack, boat YD-41 (default):" in text and "boat lengths" in text
+    assert "against the keep-heading baseline" in text
+    assert "warning: the branch sails the default boat YD-41" in text

@@ -36,7 +36,7 @@ def test_replay_writes_a_run_log_the_reader_and_importer_read_back(tmp_path, cap
     mcap = tmp_path / "r.mcap"
     rrd = tmp_path / "r.rrd"
     rc = main(["replay", str(DATA / "tallinn-2024-05-08-excerpt.csv"), "-o", str(mcap),
-               "--rerun", str(rrd), "--json"])
+               "--rerun", str(rrd), "--json", "--auto-offset"])
     assert rc == 0
     out = _json(capsys)
     assert [m["kind"] for m in out["estimation"]["manoeuvres"]] == ["tack", "tack"]
@@ -77,7 +77,7 @@ def test_replay_with_a_recorded_opponent_on_the_same_timeline(tmp_path, capsys):
 def test_user_errors_are_one_line_exit_2(tmp_path, capsys):
     log = str(DATA / "tallinn-2024-05-08-excerpt.csv")
     assert main(["replay", str(tmp_path / "missing.nmea")]) == 2
-    assert "no such file" in capsys.readouterr().err
+    assert "no such log" in capsys.readouterr().err
     assert main(["replay", log, "--branch-at", "99999"]) == 2
     assert "outside the log" in capsys.readouterr().err
     assert main(["replay", log, "--branch-at", "yesterday"]) == 2

@@ -36,12 +36,16 @@ _CHANNEL_KEYS = {
     "heel": ("heel_rad", "angle"),
     "pitch": ("pitch_rad", "angle"),
     "rudder": ("rudder_rad", "angle"),
+    "rpm": ("engine_rpm", "rpm"),
 }
 _UNITS = {
     "latlon": {"deg": 1.0},
     "angle": {"deg": math.pi / 180.0, "rad": 1.0},
     "speed": {"kn": KN, "mps": 1.0, "m/s": 1.0, "kmh": 1000.0 / 3600.0, "km/h": 1000.0 / 3600.0},
+    "rpm": {"rpm": 1.0, "1/min": 1.0},
 }
+#: a per-channel clock offset larger than this is a typing mistake, not a clock
+MAX_TIME_OFFSET_S = 3600.0
 
 
 @dataclass(frozen=True)
@@ -52,6 +56,8 @@ class ChannelMap:
     scale: float = 1.0
     offset: float = 0.0
     sign_column: str | None = None
+    time_offset_s: float = 0.0  # added to this channel's times (its clock runs early)
+    optional: bool = False  # no warning when the column is not in the file
 
 
 @dataclass(frozen=True)
@@ -112,16 +118,31 @@ def parse_mapping(text: str, source: str) -> CsvMapping:
                 f"{source}: channels.{key}.unit = {unit!r}: allowed {', '.join(_UNITS[kind])}"
             )
             continue
-        try:
-            scale = float(spec.get("scale", 1.0))
-            offset = float(spec.get("offset", 0.0))
-        except (TypeError, ValueError):
-            problems.append(f"{source}: channels.{key}: scale/offset must be numbers")
+        nums = {}
+        for nk, default in (("scale", 1.0), ("offset", 0.0), ("time_offset_s", 0.0)):
+            raw = spec.get(nk, default)
+            try:
+                if isinstance(raw, bool):
+                    raise TypeError
+                nums[nk] = float(raw)
+                if not math.isfinite(nums[nk]):
+                    raise ValueError
+            except (TypeError, ValueError, OverflowError):
+                problems.append(f"{source}: channels.{key}.{nk} = {raw!r}: must be a number")
+        if len(nums) < 3:
+            continue
+        if abs(nums["time_offset_s"]) > MAX_TIME_OFFSET_S:
+            problems.append(f"{source}: channels.{key}.time_offset_s = {nums['time_offset_s']:g}"
+                            f": allowed -{MAX_TIME_OFFSET_S:g} to {MAX_TIME_OFFSET_S:g} s")
+            continue
+        opt = spec.get("optional", False)
+        if not isinstance(opt, bool):
+            problems.append(f"{source}: channels.{key}.optional = {opt!r}: true or false")
             continue
         sc = spec.get("sign_column")
         chans.append(
-            ChannelMap(chan, str(spec["column"]), _UNITS[kind][unit], scale, offset,
-                       str(sc) if sc else None)
+            ChannelMap(chan, str(spec["column"]), _UNITS[kind][unit], nums["scale"],
+                       nums["offset"], str(sc) if sc else None, nums["time_offset_s"], opt)
         )
     delim = str(doc.get("delimiter", ","))
     if len(delim) != 1:
@@ -146,9 +167,11 @@ def parse_mapping(text: str, source: str) -> CsvMapping:
 
 
 def load_mapping(path: str | Path) -> CsvMapping:
-    p = Path(path)
+    from yachtsim.logs.imports.files import check_input_file
+
+    p = check_input_file(path, "mapping file", ".toml")
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise ImportSetupError(f"{p}: cannot read the mapping file: {exc.strerror}") from None
     except UnicodeDecodeError:
@@ -199,7 +222,13 @@ def read_csv(
     """Import a CSV instrument log. Without ``mapping``, pick a built-in one by its header."""
     path = Path(path)
     rep = ImportReport(source=str(path), format="csv")
-    with open(path, newline="", encoding="utf-8", errors="replace") as fh:
+    return _read_csv(path, mapping, name, rep)
+
+
+def _read_csv(path: Path, mapping: CsvMapping | None, name: str,
+              rep: ImportReport) -> tuple[Track, ImportReport]:
+    # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first column name
+    with open(path, newline="", encoding="utf-8-sig", errors="replace") as fh:
         sample = fh.read(4096)
         fh.seek(0)
         if mapping is None:
@@ -218,59 +247,77 @@ def read_csv(
         rep.format = f"csv:{mapping.name}"
         reader = csv.reader(fh, delimiter=mapping.delimiter)
         try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            rep.warnings.append("empty file")
-            return build_track([], {}, rep, name=name or path.stem), rep
-        missing = [c.column for c in mapping.channels if c.column not in header]
-        missing += [c.sign_column for c in mapping.channels
-                    if c.sign_column and c.sign_column not in header]
-        if mapping.time_column not in header:
-            raise ImportSetupError(f"{path}: no time column {mapping.time_column!r} "
-                            f"(mapping {mapping.source})")
-        for c in sorted(set(missing)):
-            rep.warnings.append(f"column {c!r} of mapping {mapping.name} is not in the file")
-        idx = {h: i for i, h in enumerate(header)}
-        chans = [c for c in mapping.channels if c.column in idx
-                 and (c.sign_column is None or c.sign_column in idx)]
-        tparse = _time_parser(mapping)
-        ti = idx[mapping.time_column]
-        times: list[float] = []
-        cols: dict[str, list[float]] = {c.channel: [] for c in chans}
-        for row in reader:
-            rep.lines += 1
-            if not row or all(not x.strip() for x in row):
-                rep.skipped["empty row"] += 1
-                continue
-            if len(row) != len(header):
-                rep.skipped["wrong number of fields"] += 1
-                continue
-            try:
-                t = tparse(row[ti])
-                if not math.isfinite(t):
-                    raise ValueError
-            except (ValueError, OverflowError, OSError):
-                rep.skipped["unreadable time"] += 1
-                continue
-            times.append(t)
-            for c in chans:
-                raw = row[idx[c.column]].strip()
-                v = math.nan
-                if not raw:
-                    rep.empty_fields[c.column] += 1
-                else:
-                    try:
-                        v = (float(raw) * c.scale + c.offset) * c.factor
-                        if c.sign_column is not None:
-                            s = float(row[idx[c.sign_column]])
-                            if s == 0 or not math.isfinite(s):
-                                raise ValueError
-                            v = v * math.copysign(1.0, s)
-                    except ValueError:
-                        rep.invalid_fields[f"{c.column}: not a number"] += 1
-                        v = math.nan
-                    if not math.isfinite(v):
-                        v = math.nan
-                cols[c.channel].append(v)
+            return _read_rows(path, mapping, name, rep, reader)
+        except csv.Error as exc:
+            raise ImportSetupError(f"{path}: line {reader.line_num}: {exc} (not an instrument "
+                                   "log CSV?)") from None
+
+
+def _read_rows(path: Path, mapping: CsvMapping, name: str, rep: ImportReport,
+               reader) -> tuple[Track, ImportReport]:
+    try:
+        header = [h.strip() for h in next(reader)]
+    except StopIteration:
+        rep.warnings.append("empty file")
+        return build_track([], {}, rep, name=name or path.stem), rep
+    missing = [c.column for c in mapping.channels if c.column not in header
+               and not c.optional]
+    missing += [c.sign_column for c in mapping.channels
+                if c.sign_column and c.sign_column not in header and not c.optional]
+    if mapping.time_column not in header:
+        raise ImportSetupError(f"{path}: no time column {mapping.time_column!r} "
+                        f"(mapping {mapping.source})")
+    for c in sorted(set(missing)):
+        rep.warnings.append(f"column {c!r} of mapping {mapping.name} is not in the file")
+    idx = {h: i for i, h in enumerate(header)}
+    chans = [c for c in mapping.channels if c.column in idx
+             and (c.sign_column is None or c.sign_column in idx)]
+    tparse = _time_parser(mapping)
+    ti = idx[mapping.time_column]
+    times: list[float] = []
+    cols: dict[str, list[float]] = {c.channel: [] for c in chans}
+    for row in reader:
+        rep.lines += 1
+        if not row or all(not x.strip() for x in row):
+            rep.skipped["empty row"] += 1
+            continue
+        if len(row) != len(header):
+            rep.skipped["wrong number of fields"] += 1
+            continue
+        try:
+            t = tparse(row[ti])
+            if not math.isfinite(t):
+                raise ValueError
+        except (ValueError, OverflowError, OSError):
+            rep.skipped["unreadable time"] += 1
+            continue
+        times.append(t)
+        for c in chans:
+            raw = row[idx[c.column]].strip()
+            v = math.nan
+            if not raw:
+                rep.empty_fields[c.column] += 1
+            else:
+                try:
+                    v = (float(raw) * c.scale + c.offset) * c.factor
+                    if c.sign_column is not None:
+                        s = float(row[idx[c.sign_column]])
+                        if s == 0 or not math.isfinite(s):
+                            raise ValueError
+                        v = v * math.copysign(1.0, s)
+                except ValueError:
+                    rep.invalid_fields[f"{c.column}: not a number"] += 1
+                    v = math.nan
+                if not math.isfinite(v):
+                    v = math.nan
+            cols[c.channel].append(v)
     arrays = {k: np.asarray(v, dtype=float) for k, v in cols.items()}
-    return build_track(np.asarray(times, dtype=float), arrays, rep, name=name or path.stem), rep
+    track = build_track(np.asarray(times, dtype=float), arrays, rep, name=name or path.stem)
+    offsets = {c.channel: c.time_offset_s for c in chans if c.time_offset_s}
+    if offsets and len(track):
+        from yachtsim.logs.imports.track import apply_time_offsets
+
+        track = apply_time_offsets(track, offsets)
+        rep.warnings.append("mapping time offsets applied: " + ", ".join(
+            f"{k} {v:+g} s" for k, v in offsets.items()))
+    return track, rep

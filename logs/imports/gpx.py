@@ -76,7 +76,7 @@ def read_gpx(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
             if tag == "time" and c.text:
                 try:
                     t = _time(c.text)
-                except ValueError:
+                except (ValueError, OverflowError, OSError):
                     t = math.nan
             elif tag == "speed" and c.text:
                 try:

@@ -107,8 +107,14 @@ def read_mcap_all(path: str | Path) -> tuple[dict[str, Track], ImportReport]:
     try:
         run = read_run(path)
     except ValueError as exc:  # LogFormatError is a ValueError
-        msg = str(exc)
+        msg = str(exc).splitlines()[0] if str(exc) else "not a readable MCAP"
         raise ImportSetupError(msg if msg.startswith(f"{path}:") else f"{path}: {msg}") from None
+    except (MemoryError, RecursionError):
+        raise ImportSetupError(f"{path}: not a readable MCAP run log (too large or deeply "
+                               "nested records)") from None
+    except Exception as exc:  # noqa: BLE001 - the mcap library's errors on a damaged file
+        raise ImportSetupError(f"{path}: not a readable MCAP run log "
+                               f"({type(exc).__name__})") from None
     if not getattr(run, "complete", True):
         rep.warnings.append("truncated MCAP: only its complete chunks were read")
     epoch = float(getattr(run, "start_epoch_ns", 0)) / 1e9

@@ -1,13 +1,16 @@
 """NMEA 0183 import (pynmea2 for framing, checksums and field splitting).
 
 Sentences read: RMC, GGA, GLL, VTG, VHW, HDG, HDM, HDT, MWV (relative and true), MWD, VWR,
-VWT, VPW, XDR (heel/roll, pitch/trim, rudder), RSA, ZDA. Everything else (AIS, GSV, ...)
-is counted in ``report.skipped`` by type; bad checksums and malformed lines likewise.
+VWT, MDA (its true wind direction and speed), VPW, XDR (heel/roll, pitch/trim, rudder, engine
+tachometer), RSA, RPM (engine), ZDA. Everything else (AIS, GSV, ...) is counted in
+``report.skipped`` by type; bad checksums and malformed lines likewise.
 
 Time: only RMC, GGA, GLL and ZDA carry a time. Each new time opens a sample; the sentences
 that follow are attributed to it until the next time. Several readings of one channel within
-one sample are averaged (circular mean for angles). The date comes from RMC/ZDA; a log
-with none gets 1970-01-01 and a warning. Time of day going back by more than 12 h is a day
+one sample are averaged (circular mean for angles). The date comes from RMC/ZDA, or from
+``date`` (``--date``) when the log has none or it is wrong (a GPS week-number rollover puts
+RMC dates 1024 weeks back); a log with neither is refused (`ImportSetupError`): its times
+would be on 1970-01-01. Time of day going back by more than 12 h is a day
 rollover; smaller steps back are unsorted samples (sorted and reported by `build_track`).
 
 NMEA sign conventions mapped to ours: wind angles 0-360 clockwise from the bow become
@@ -32,6 +35,8 @@ _D2R = math.pi / 180.0
 _SPEED_UNIT = {"N": KN, "M": 1.0, "K": 1000.0 / 3600.0, "S": 1609.344 / 3600.0}
 _ANGLE_CH = {"cog_rad", "hdg_rad", "awa_rad", "twa_rad", "twd_rad"}
 _SENTENCE_RE = re.compile(r"[$!][A-Z0-9]{4,6},")
+_TACHO_NAMES = ("ENGINE", "ENG", "RPM", "TACHO", "TACH", "ENGINE#0", "ENGINE0", "ENGINE1",
+                "ENGINE#1", "MAINENGINE", "PORTENGINE", "STBDENGINE")
 _XDR_NAMES = {
     "HEEL": "heel_rad",
     "ROLL": "heel_rad",
@@ -128,9 +133,25 @@ class _Sample:
         return out
 
 
-def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
-    """Import an NMEA 0183 text log. Never raises on bad content (only on an unreadable file)."""
+def parse_date(text: str) -> tuple[int, int, int]:
+    """``YYYY-MM-DD`` -> (year, month, day); ValueError with a one-line message."""
+    import datetime as _dt
+
+    try:
+        d = _dt.date.fromisoformat(str(text).strip())
+    except ValueError:
+        raise ValueError(f"--date = {text}: expected YYYY-MM-DD such as 2024-05-08") from None
+    if not 1980 <= d.year < 2100:
+        raise ValueError(f"--date = {text}: allowed 1980-01-06 to 2099-12-31")
+    return d.year, d.month, d.day
+
+
+def read_nmea(path: str | Path, name: str = "",
+              date: tuple[int, int, int] | None = None) -> tuple[Track, ImportReport]:
+    """Import an NMEA 0183 text log. Never raises on bad content; raises `ImportSetupError`
+    only when no date is known (none in the log and no ``date`` (year, month, day))."""
     import pynmea2
+    from yachtsim.logs.imports.errors import ImportSetupError
 
     path = Path(path)
     rep = ImportReport(source=str(path), format="nmea0183")
@@ -153,14 +174,19 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
         cur = _Sample(tod, day)
         samples.append(cur)
 
+    log_date: list[tuple[int, int, int]] = []
+
     def set_date(dd: int, mm: int, yy: int) -> None:
         nonlocal date_epoch_at_day0
         if date_epoch_at_day0 is not None:
             return
         if yy < 100:
             yy += 2000 if yy < 80 else 1900
+        if not (1 <= mm <= 12 and 1 <= dd <= 31 and 1980 <= yy < 2100):
+            raise ValueError("date out of range")
         e = float(calendar.timegm((yy, mm, dd, 0, 0, 0)))
         date_epoch_at_day0 = e - 86400.0 * day
+        log_date.append((yy, mm, dd))
 
     with open(path, encoding="ascii", errors="replace") as fh:
         for raw in fh:
@@ -225,8 +251,12 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                     vals["lon_deg"] = _latlon(d[2], d[3], False)
                 elif stype == "ZDA":
                     new_time(_tod(d[0]))
-                    set_date(int(d[1]), int(d[2]), int(d[3]))
-                    continue
+                    if len(d) > 3 and all(x.strip() for x in d[1:4]):
+                        try:
+                            set_date(int(d[1]), int(d[2]), int(d[3]))
+                        except ValueError:
+                            rep.invalid_fields["ZDA: unreadable date (its time used)"] += 1
+                    continue  # used for the clock: neither skipped nor malformed
                 elif stype == "VTG":
                     if len(d) >= 8 and d[1].strip() == "T":
                         vals["cog_rad"] = _f(d[0]) * _D2R
@@ -290,7 +320,15 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                     # (type, value, unit, name) quadruples; found by the name so that a
                     # misaligned sentence (extra or missing fields, seen in real logs) still reads
                     for i in range(3, len(d)):
-                        ch = _XDR_NAMES.get(d[i].strip().upper())
+                        nm_u = d[i].strip().upper()
+                        if d[i - 3].strip() == "T" and (nm_u in _TACHO_NAMES
+                                                         or nm_u.startswith("ENGINE")):
+                            try:
+                                vals["engine_rpm"] = abs(float(d[i - 2]))
+                            except ValueError:
+                                rep.invalid_fields[f"XDR {d[i].strip()}: bad value"] += 1
+                            continue
+                        ch = _XDR_NAMES.get(nm_u)
                         if ch is None:
                             continue
                         kind, val, unit, nm = d[i - 3 : i + 1]
@@ -304,7 +342,7 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                             continue
                         vals[ch] = v * (_D2R if unit.strip() in ("D", "") else 1.0)
                     if not vals:
-                        rep.skipped["XDR: no heel/pitch/rudder transducer"] += 1
+                        rep.skipped["XDR: no heel/pitch/rudder/engine transducer"] += 1
                         continue
                 elif stype == "RSA":
                     if len(d) > 1 and d[1].strip() == "A":
@@ -312,6 +350,25 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
                     else:
                         rep.skipped["RSA: data not valid"] += 1
                         continue
+                elif stype == "MDA":
+                    # meteorological composite: 12/13 TWD true, 14/15 magnetic, 16 kn, 18 m/s
+                    if len(d) < 19:
+                        raise ValueError("short MDA")
+                    twd = _true_or_magnetic(d[12], d[14], variation)
+                    spd = _f(d[16]) * KN
+                    if math.isnan(spd):
+                        spd = _f(d[18])
+                    if math.isnan(twd) and math.isnan(spd):
+                        rep.skipped["MDA: no wind in it"] += 1
+                        continue
+                    vals["twd_rad"] = twd * _D2R
+                    vals["tws_mps"] = spd
+                elif stype == "RPM":
+                    # source (S shaft / E engine), number, rpm, pitch %, status
+                    if len(d) > 4 and d[4].strip() == "V":
+                        rep.skipped["RPM: data not valid (status V)"] += 1
+                        continue
+                    vals["engine_rpm"] = abs(_f(d[2]))
                 elif stype == "VPW":
                     rep.skipped["VPW: speed parallel to wind (not a Track channel)"] += 1
                     continue
@@ -333,10 +390,18 @@ def read_nmea(path: str | Path, name: str = "") -> tuple[Track, ImportReport]:
         rep.skipped["data before the first time stamp"] += pending_before_time
     if no_checksum:
         rep.warnings.append(f"{no_checksum} sentences had no checksum (accepted)")
+    if date is not None:
+        given = float(calendar.timegm((date[0], date[1], date[2], 0, 0, 0)))
+        if log_date and tuple(log_date[0]) != tuple(date):
+            y, m, dd = log_date[0]
+            rep.warnings.append(f"--date {date[0]:04d}-{date[1]:02d}-{date[2]:02d} replaces the "
+                                f"log's own date {y:04d}-{m:02d}-{dd:02d}")
+        date_epoch_at_day0 = given
     if date_epoch_at_day0 is None:
-        date_epoch_at_day0 = 0.0
         if samples:
-            rep.warnings.append("no date in the log (no RMC/ZDA date): times are on 1970-01-01")
+            raise ImportSetupError(f"{path}: no date in the log (no RMC or ZDA date): pass "
+                                   "--date YYYY-MM-DD (the UTC day the log starts)")
+        date_epoch_at_day0 = 0.0
     times = np.array([date_epoch_at_day0 + 86400.0 * s.day + s.tod for s in samples])
     cols: dict[str, np.ndarray] = {}
     vals_list = [s.values() for s in samples]

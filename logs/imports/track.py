@@ -37,6 +37,7 @@ CHANNELS: dict[str, tuple[str, str]] = {
     "heel_rad": ("rad", "heel (roll), + = starboard side down"),
     "pitch_rad": ("rad", "pitch (trim), + = bow up"),
     "rudder_rad": ("rad", "rudder angle, + = bow turns to starboard"),
+    "engine_rpm": ("1/min", "engine (or shaft) speed; > 0 means the engine is running"),
 }
 ANGLE_CHANNELS_2PI = ("cog_rad", "hdg_rad", "twd_rad")
 ANGLE_CHANNELS_PI = ("awa_rad", "twa_rad", "heel_rad", "pitch_rad", "rudder_rad")
@@ -79,6 +80,11 @@ class Track:
     pitch_rad: np.ndarray
     rudder_rad: np.ndarray
     name: str = ""
+    engine_rpm: np.ndarray | None = None  # optional: NaN-filled when not given
+
+    def __post_init__(self) -> None:
+        if self.engine_rpm is None:
+            object.__setattr__(self, "engine_rpm", np.full(np.shape(self.t_s), np.nan))
 
     def __len__(self) -> int:
         return int(self.t_s.size)
@@ -164,7 +170,87 @@ _LIMITS: dict[str, tuple[float, float]] = {
     "heel_rad": (-np.pi / 2, np.pi / 2),
     "pitch_rad": (-np.pi / 4, np.pi / 4),
     "rudder_rad": (-np.pi / 2, np.pi / 2),
+    "engine_rpm": (0.0, 20000.0),
 }
+
+#: UTC times outside these (POSIX s: 1980-01-06, the GPS epoch, to 2100-01-01) are not
+#: instrument times (a year 1 or 9999 is a broken clock or a mutated file): the row is skipped
+TIME_RANGE_S = (315964800.0, 4102444800.0)
+TIME_RANGE_TEXT = "1980-01-06 to 2100-01-01 UTC"
+
+
+def _iso(epoch_s: float) -> str:
+    from datetime import UTC, datetime
+
+    return datetime.fromtimestamp(float(epoch_s), tz=UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def clock_step_tolerance_s(t_file_order: np.ndarray) -> float:
+    """How far back a time may go (file order) and still be jitter, not a clock step:
+    max(5 s, 3 x the median interval)."""
+    d = np.diff(t_file_order)
+    d = d[np.isfinite(d) & (d > 0)]
+    return max(5.0, 3.0 * float(np.median(d))) if d.size else 5.0
+
+
+def _clock_steps(t: np.ndarray, cols: dict[str, np.ndarray], report: ImportReport
+                 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    tol = clock_step_tolerance_s(t)
+    d = np.diff(t)
+    med = float(np.median(d[d > 0])) if (d > 0).any() else 1.0
+    t = t.copy()
+    drop = np.zeros(t.size, dtype=bool)
+    n_warn = 0
+    spd = cols["sog_mps"]
+    v = float(np.nanmedian(spd)) if np.isfinite(spd).any() else 5.0
+    latest, prev = float(t[0]), 0  # latest kept time and its row
+    i = 1
+    while i < t.size:
+        if t[i] >= latest - tol:
+            if t[i] > latest:
+                latest = float(t[i])
+            prev = i
+            i += 1
+            continue
+        step = latest - t[i]
+        # did the boat jump? distance from the last kept fix to this one against a speed
+        jump_m = _fix_distance_m(cols, prev, i)
+        continuous = np.isfinite(jump_m) and jump_m < max(50.0, 3.0 * max(v, 1.0) * med)
+        if continuous:
+            t[i:] += step + med
+            what = f"the {t.size - i} rows from it on moved {step + med:.0f} s later (the " \
+                   "positions run on without a jump)"
+            nxt = i
+        else:
+            j = i
+            while j < t.size and t[j] <= latest:
+                drop[j] = True
+                j += 1
+            what = f"{j - i} rows overlapping earlier times dropped"
+            report.skipped["clock step back (rows overlapping earlier times)"] += j - i
+            nxt = j
+        if n_warn < 5:
+            report.warnings.append(
+                f"after {_iso(latest)} the time steps back {step:.0f} s (a clock step, not "
+                f"jitter of up to {tol:.0f} s): {what}")
+        n_warn += 1
+        i = nxt
+    if n_warn > 5:
+        report.warnings.append(f"{n_warn - 5} more clock steps back")
+    if drop.any():
+        t = t[~drop]
+        cols = {c: v[~drop] for c, v in cols.items()}
+    return t, cols
+
+
+def _fix_distance_m(cols: dict[str, np.ndarray], a: int, b: int) -> float:
+    """Great-circle distance between rows a and b (equirectangular; NaN without fixes)."""
+    la, lo = cols["lat_deg"], cols["lon_deg"]
+    if not all(np.isfinite(x) for x in (la[a], la[b], lo[a], lo[b])):
+        return float("nan")
+    dn = (la[b] - la[a]) * 111_195.0
+    de = (lo[b] - lo[a]) * 111_195.0 * np.cos(np.radians(0.5 * (la[a] + la[b])))
+    return float(np.hypot(dn, de))
 
 
 def build_track(
@@ -194,8 +280,21 @@ def build_track(
     ok = np.isfinite(t)
     if (~ok).any():
         report.skipped["no valid time"] += int((~ok).sum())
-    t = t[ok]
-    cols = {c: v[ok] for c, v in cols.items()}
+    inr = ok & (t >= TIME_RANGE_S[0]) & (t < TIME_RANGE_S[1])
+    if (ok & ~inr).any():
+        report.skipped[f"time outside {TIME_RANGE_TEXT}"] += int((ok & ~inr).sum())
+    t = t[inr]
+    cols = {c: v[inr] for c, v in cols.items()}
+
+    # clock steps: in file order, a time more than the jitter tolerance before the latest
+    # time seen is a clock that stepped back (a GPS re-sync, a logger's clock set, two logs
+    # joined). Sorting would interleave two stretches of the track (hundreds of knots between
+    # neighbours). When the positions run on across the step without a jump, the clock
+    # stepped and the boat did not: the rows from the step on are moved later by the step
+    # (plus one sampling interval). Otherwise the rows up to where the time passes the latest
+    # one again overlap earlier data and are dropped. Either way with a warning.
+    if t.size > 1:
+        t, cols = _clock_steps(t, cols, report)
 
     # range checks
     for c, (lo, hi) in _LIMITS.items():
@@ -272,3 +371,78 @@ def build_track(
         elif fin.size == 1:
             report.rates_hz[c] = 0.0
     return Track(t_s=ts, epoch_s=epoch, name=name, **cols)
+
+
+# ------------------------------------------------------------------ per-channel clock offsets
+#: channel groups that share one instrument clock (``--time-offset GROUP=S``); single channels
+#: are named by their mapping keys (``awa``, ``hdg``, ...)
+OFFSET_GROUPS: dict[str, tuple[str, ...]] = {
+    "wind": ("awa_rad", "aws_mps", "twa_rad", "tws_mps", "twd_rad"),
+    "heading": ("hdg_rad",),
+    "speed": ("stw_mps",),
+    "heel": ("heel_rad", "pitch_rad"),
+    "rudder": ("rudder_rad",),
+    "gps": ("lat_deg", "lon_deg", "sog_mps", "cog_rad"),
+    "engine": ("engine_rpm",),
+}
+_SHORT = {c.rsplit("_", 1)[0]: c for c in CHANNELS}
+
+
+def offset_channels(name: str) -> tuple[str, ...]:
+    """The Track channels of an offset name: a group of `OFFSET_GROUPS`, a mapping key
+    (``awa``, ``stw``, ...) or a channel name (``awa_rad``). KeyError when unknown."""
+    n = name.strip().lower()
+    if n in OFFSET_GROUPS:
+        return OFFSET_GROUPS[n]
+    if n in _SHORT:
+        return (_SHORT[n],)
+    if n in CHANNELS:
+        return (n,)
+    raise KeyError(n)
+
+
+def offset_names() -> list[str]:
+    return [*OFFSET_GROUPS, *_SHORT]
+
+
+def apply_time_offsets(track: Track, offsets: dict[str, float],
+                       max_gap_s: float = 60.0) -> Track:
+    """The track with channels moved in time: ``offsets`` maps an offset name (see
+    `offset_channels`) to seconds ADDED to that channel's logged times (+37 = the channel's
+    clock runs 37 s early: what it logged at t happened at t + 37 on the track's clock).
+
+    Each moved channel is re-sampled onto the track's own times by linear interpolation
+    (angles through their unwrapped form) between its logged values no more than
+    ``max_gap_s`` apart; outside that, NaN.
+    """
+    if not offsets:
+        return track
+    cols = {c: getattr(track, c).copy() for c in CHANNELS}
+    t = track.t_s
+    for name, off in offsets.items():
+        if not np.isfinite(off):
+            raise ValueError(f"time offset of {name}: {off} is not a number of seconds")
+        if off == 0.0:
+            continue
+        for ch in offset_channels(name):
+            v = getattr(track, ch)
+            fin = np.flatnonzero(np.isfinite(v))
+            if fin.size < 2:
+                cols[ch] = np.full(t.size, np.nan) if fin.size == 0 else cols[ch]
+                continue
+            ts = t[fin] + off
+            angle = ch in ANGLE_CHANNELS_2PI or ch in ANGLE_CHANNELS_PI
+            vv = np.unwrap(v[fin]) if angle else v[fin]
+            out = np.interp(t, ts, vv, left=np.nan, right=np.nan)
+            # no interpolation across a gap of the channel itself
+            k = np.clip(np.searchsorted(ts, t, side="right"), 1, ts.size - 1)
+            gap = (ts[k] - ts[k - 1]) > max_gap_s
+            exact = np.isclose(ts[np.clip(k - 1, 0, ts.size - 1)], t, atol=1e-9) | np.isclose(
+                ts[k], t, atol=1e-9)
+            out[gap & ~exact] = np.nan
+            if ch in ANGLE_CHANNELS_2PI:
+                out = wrap_2pi(out)
+            elif angle:
+                out = wrap_pi(out)
+            cols[ch] = out
+    return Track(t_s=t, epoch_s=track.epoch_s, name=track.name, **cols)

@@ -16,7 +16,9 @@ smoothed backward (`KalmanFilter.rts_smoother`), on the log's own (irregular) ti
    through the water as the body-x component of v - c along the smoothed heading; and a
    leeway pseudo-measurement, the body-y component of v - c = u tan(lambda) with the usual
    instrument leeway model lambda = K heel / u^2 (K in deg kn^2 / deg, `leeway_k`), so heel
-   enters the leeway. Where no heel is logged the pseudo-measurement says "leeway 0 +- 5 deg".
+   enters the leeway; or, for a known boat, the boat's own model (`LeewayModel`, from its
+   steady states: lambda u^2 as a function of heel, see `sim.estimation.leeway`). Where no
+   heel is logged the pseudo-measurement says "leeway 0 +- 5 deg".
    Missing measurements are zero rows of H (exact: their gain is zero).
 
 Outputs: position, ground velocity, heading, yaw rate, heel, body velocity through the
@@ -27,12 +29,25 @@ estimated u) and the smoothed heading, with the Appendix A uncertainties.
 
 Current and leeway are only separable when the boat changes heading (tacks): on a single
 straight leg the filter keeps the current near its prior (0) and its sigma large.
+
+Calibrations (`EstimatorConfig`, found by `sim.estimation.calibration` from tack pairs):
+``awa_offset_deg`` is subtracted from the logged AWA (a vane that reads 2 deg to starboard on
+both tacks: +2), ``stw_factor`` multiplies the logged boat speed (per tack side and heel
+band with ``stw_factors``), ``upwash_deg`` (upwind, downwind) is taken off |TWA| after the
+wind triangle (the masthead vane reads the flow bent by the sails: the true wind comes out
+too wide on both tacks, and its direction jumps at every tack by twice that).
+
+Honest uncertainty: with COG standing in for the heading (no usable compass) the heading's
+sigma is the COG noise and what the COG does not know: the leeway (its model value, at least
+``leeway_sigma_deg``; without heel ``leeway_sigma_no_heel_deg`` upwind, 40 % of it off the
+wind) and the cross-current over the speed, atan(``cog_current_sigma_mps`` / SOG). Without a
+logged boat speed the true wind's "boat speed" error is that current sigma, not the log's.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from yachtsim.logs.imports.track import KN, Track
@@ -61,6 +76,35 @@ class EstimatorConfig:
     max_hdg_cog_median_deg: float = 25.0  # reject the compass when it disagrees more
     max_hdg_cog_sample_deg: float = 45.0  # drop single compass samples further off the COG
     min_moving_speed_mps: float = 1.0
+    leeway_model: LeewayModel | None = None  # the boat's own (replaces leeway_k)
+    leeway_scale: float = 1.0  # the model's leeway times this (a tack-pair calibration)
+    cog_current_sigma_mps: float = 0.15  # unknown cross-current when COG is the heading
+    awa_offset_deg: float = 0.0  # subtracted from the logged AWA
+    upwash_deg: tuple[float, float] = (0.0, 0.0)  # taken off |TWA| (upwind, downwind)
+    stw_factor: float = 1.0  # the logged boat speed times this
+    #: per (side, heel band) factors ((+1 | -1, heel_lo_deg, heel_hi_deg, factor), ...);
+    #: side +1 = starboard tack (wind from starboard, heel < 0); overrides stw_factor there
+    stw_factors: tuple[tuple[float, float, float, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class LeewayModel:
+    """Leeway of a boat: lambda[deg] = sign(heel) g(|heel|) / u[kn]^2, ``g`` tabulated
+    (deg kn^2) at ``heel_deg`` (increasing, from 0), linear between points, constant beyond
+    the last. ``source`` says where it comes from."""
+
+    heel_deg: tuple[float, ...]
+    g_deg_kn2: tuple[float, ...]
+    max_awa_deg: float = 180.0  # no leeway with the apparent wind further aft than this
+    source: str = ""
+
+    def leeway_rad(self, heel_rad: float, u_mps: float, awa_rad: float = 0.0) -> float:
+        if math.isfinite(awa_rad) and abs(math.degrees(awa_rad)) > self.max_awa_deg:
+            return 0.0
+        h = abs(math.degrees(heel_rad))
+        g = float(np.interp(h, self.heel_deg, self.g_deg_kn2))
+        u_kn = max(u_mps / KN, 0.5)
+        return math.copysign(math.radians(g / u_kn**2), heel_rad)
 
 
 @dataclass(frozen=True)
@@ -87,6 +131,7 @@ class EstimatedState:
     heel_rad: np.ndarray
     roll_rate_rps: np.ndarray
     heel_sigma_rad: np.ndarray
+    stw_mps: np.ndarray  # the logged boat speed (calibrated; NaN where not logged)
     u_mps: np.ndarray  # body x velocity through the water
     v_mps: np.ndarray  # body y velocity through the water (+ = to starboard)
     beta_rad: np.ndarray  # drift angle atan2(v, u)
@@ -103,6 +148,11 @@ class EstimatedState:
     heading_source: str  # "compass", "cog" or "none"
     wind_source: str  # "apparent", "logged true", "none"
     warnings: tuple[str, ...] = ()
+    engine_rpm: np.ndarray | None = None  # as logged (NaN where not)
+
+    def speed_mps(self) -> np.ndarray:
+        """Boat speed for tables: the logged speed through the water, else the SOG."""
+        return np.where(np.isfinite(self.stw_mps), self.stw_mps, self.sog_mps)
 
     def __len__(self) -> int:
         return int(self.t_s.size)
@@ -148,12 +198,19 @@ def smooth_cv(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Constant-rate KF + RTS smoother of one (optionally angular) signal.
 
-    Returns (value, rate, sigma_value, sigma_rate); for ``angle`` the value is unwrapped
-    (innovations are wrapped into (-pi, pi]). NaN measurements are skipped.
+    Returns (value, rate, sigma_value, sigma_rate); for ``angle`` the value is unwrapped:
+    the measurements are unwrapped among themselves first (each within 180 deg of the one
+    before), so that a fast turn across a gap in the log cannot spin the state a full
+    circle. NaN measurements are skipped.
     """
     from filterpy.kalman import KalmanFilter
 
     n = t.size
+    if angle:
+        z = np.asarray(z, dtype=float).copy()
+        f = np.isfinite(z)
+        z[f] = np.unwrap(z[f])
+        angle = False
     sz = np.broadcast_to(np.asarray(sigma_z, dtype=float), (n,))
     fin = np.flatnonzero(np.isfinite(z))
     if fin.size == 0:
@@ -189,9 +246,10 @@ def _heading_measurement(track: Track, cfg: EstimatorConfig, warnings: list[str]
     """Pick the heading measurement: compass if plausible, else COG. Returns (z, sigma, src)."""
     hdg, cog, sog = track.hdg_rad, track.cog_rad, track.sog_mps
     moving = np.isfinite(sog) & (sog > cfg.min_moving_speed_mps)
+    # a GPS receiver's COG: its stated noise plus the velocity noise across the track
     sig_cog = np.where(
-        np.isfinite(sog) & (sog > 0.3), cfg.errors.cog_rad + cfg.errors.gps_m / np.maximum(
-            sog * 5.0, 1.0), 0.5
+        np.isfinite(sog) & (sog > 0.3),
+        np.hypot(cfg.errors.cog_rad, cfg.errors.sog_mps / np.maximum(sog, 0.3)), 0.5
     )
     if np.isfinite(hdg).sum() >= 2:
         both = moving & np.isfinite(hdg) & np.isfinite(cog)
@@ -247,8 +305,15 @@ def estimate_state(
     if n == 0:
         raise ValueError("empty track")
 
+    track = _calibrated(track, cfg)
     north, east, origin = to_local_ned(track.lat_deg, track.lon_deg, origin)
     have_pos = np.isfinite(north) & np.isfinite(east)
+
+    # ---- heel filter -----------------------------------------------------------------
+    if track.has("heel_rad"):
+        heel, p, s_heel, _ = smooth_cv(t, track.heel_rad, er.heel_rad, cfg.heel_accel_sigma_rad_s2)
+    else:
+        heel, p, s_heel = nan.copy(), nan.copy(), nan.copy()
 
     # ---- heading filter --------------------------------------------------------------
     zh, sh, hsrc = _heading_measurement(track, cfg, warnings)
@@ -262,18 +327,24 @@ def estimate_state(
         zh = np.where(spd > cfg.min_moving_speed_mps, np.arctan2(ge, gn), np.nan)
         sh = np.where(spd > 0.3, np.radians(3.0) + er.gps_m / np.maximum(spd * 5.0, 1.0), 1.0)
         hsrc = "cog"
+    cog_leeway = None
+    if zh is not None and hsrc == "cog" and track.has("heel_rad"):
+        # the course over ground is the heading plus the drift angle: take the leeway model
+        # off it (heading = COG - lambda(heel, speed)); what is left is the model's error
+        spd = np.where(np.isfinite(track.stw_mps), track.stw_mps, track.sog_mps)
+        cog_leeway = np.array([_leeway(cfg, heel[k], spd[k], track.awa_rad[k])
+                               if math.isfinite(heel[k])
+                               and math.isfinite(spd[k]) and spd[k] > 0.5 else 0.0
+                               for k in range(n)])
+        cog_leeway = np.clip(cog_leeway, -np.radians(cfg.max_leeway_deg),
+                             np.radians(cfg.max_leeway_deg))
+        zh = zh - cog_leeway
     if zh is not None:
         psi_u, r, s_psi, s_r = smooth_cv(t, zh, sh, cfg.yaw_accel_sigma_rad_s2, angle=True)
     else:
         psi_u, r, s_psi, s_r = nan.copy(), nan.copy(), nan.copy(), nan.copy()
         warnings.append("no heading, COG or track: heading not estimated")
     psi = np.mod(psi_u, 2 * np.pi)
-
-    # ---- heel filter -----------------------------------------------------------------
-    if track.has("heel_rad"):
-        heel, p, s_heel, _ = smooth_cv(t, track.heel_rad, er.heel_rad, cfg.heel_accel_sigma_rad_s2)
-    else:
-        heel, p, s_heel = nan.copy(), nan.copy(), nan.copy()
 
     # ---- position / velocity / current filter ----------------------------------------
     use_water = hsrc == "compass" and track.has("stw_mps")
@@ -336,9 +407,7 @@ def estimate_state(
             R[4, 4] = er.stw_mps**2 + (0.02 * stw) ** 2
             H[5, 2], H[5, 3], H[5, 4], H[5, 5] = -s, c, s, -c
             if math.isfinite(heel[k]) and stw > 0.5:
-                u_kn = stw / KN
-                lam = np.clip(_D2R * cfg.leeway_k * math.degrees(heel[k]) / u_kn**2,
-                              -max_lee, max_lee)
+                lam = np.clip(_leeway(cfg, heel[k], stw, track.awa_rad[k]), -max_lee, max_lee)
                 z[5, 0] = stw * math.tan(lam)
                 R[5, 5] = (max(stw, 0.5) * lee_sig) ** 2
             else:
@@ -376,8 +445,12 @@ def estimate_state(
     lat_var = (s**2 * Pw[:, 0, 0] - 2 * s * c * Pw[:, 0, 1] + c**2 * Pw[:, 1, 1])
     beta_sig = np.sqrt(lat_var / w2 + s_psi**2)
     if hsrc != "compass":
-        beta = nan.copy()
-        beta_sig = nan.copy()
+        if cog_leeway is not None:  # the model's leeway (what was taken off the COG)
+            beta = cog_leeway.copy()
+            beta_sig = np.full(n, np.radians(cfg.leeway_sigma_deg))
+        else:
+            beta = nan.copy()
+            beta_sig = nan.copy()
 
     # ---- true wind ------------------------------------------------------------------
     tws, twa, twd = nan.copy(), nan.copy(), nan.copy()
@@ -389,7 +462,10 @@ def estimate_state(
         heel_meas = track.heel_rad if track.has("heel_rad") else None
         tws, twa, twd = true_from_apparent(track.aws_mps, track.awa_rad, vb, psi, lat_v,
                                            heel_meas)
-        e_tws, e_twa, e_twd = true_wind_errors(track.aws_mps, track.awa_rad, vb, er)
+        # the boat speed's error: the log's, or (SOG standing in) the unknown current's
+        er_w = er if track.has("stw_mps") else replace(
+            er, stw_kn=max(er.stw_kn, cfg.cog_current_sigma_mps / KN))
+        e_tws, e_twa, _ = true_wind_errors(track.aws_mps, track.awa_rad, vb, er_w)
         if not track.has("stw_mps"):
             warnings.append("no boat speed logged: true wind uses the estimated speed "
                             "(SOG-based when no current is known)")
@@ -402,6 +478,30 @@ def estimate_state(
             twd = np.mod(psi + twa, 2 * np.pi)
         wsrc = "logged true"
 
+    twa = np.asarray(twa, dtype=float)
+    if any(cfg.upwash_deg) and np.isfinite(twa).any():
+        up = np.where(np.abs(twa) < np.pi / 2, cfg.upwash_deg[0], cfg.upwash_deg[1]) * _D2R
+        twa = wrap_pi(twa - np.sign(twa) * np.minimum(up, np.abs(twa)))
+        twd = np.mod(psi + twa, 2 * np.pi)
+    # heading sigma for the wind direction: the compass's, or what the COG does not know
+    h_sig = s_psi.copy()
+    if hsrc != "compass":
+        if cog_leeway is not None:
+            lee_unc = np.full(n, lee_sig)
+        else:
+            lee_unc = np.where(np.abs(np.nan_to_num(twa)) < 100 * _D2R, lee_sig_nh,
+                               0.4 * lee_sig_nh)
+        sogv = np.hypot(vn, ve)
+        cur_unc = np.arctan2(cfg.cog_current_sigma_mps, np.maximum(sogv, 0.5))
+        h_sig = np.sqrt(s_psi**2 + lee_unc**2 + cur_unc**2)
+        if wsrc == "apparent":
+            # the triangle did not know the sideways speed: u sin(leeway) unknown across it
+            spd_b = np.where(np.isfinite(track.stw_mps), track.stw_mps, sogv)
+            e_twa = np.hypot(e_twa, np.arctan2(spd_b * np.sin(lee_unc), np.maximum(tws, 0.5)))
+    e_twd = np.sqrt(np.asarray(e_twa, dtype=float) ** 2 + h_sig**2 + er.heading_rad**2)
+    if wsrc == "logged true":
+        e_twd = np.full(n, np.nan)
+
     return EstimatedState(
         t_s=t, epoch_s=float(track.epoch_s), origin_lat_deg=origin[0], origin_lon_deg=origin[1],
         north_m=pn, east_m=pe, vn_mps=vn, ve_mps=ve, pos_sigma_m=pos_sig, vel_sigma_mps=vel_sig,
@@ -409,13 +509,46 @@ def estimate_state(
         hdg_rad=psi, hdg_unwrapped_rad=psi_u, hdg_sigma_rad=s_psi,
         yaw_rate_rps=r, yaw_rate_sigma_rps=s_r,
         heel_rad=heel, roll_rate_rps=p, heel_sigma_rad=s_heel,
+        stw_mps=np.asarray(track.stw_mps, dtype=float).copy(),
         u_mps=u, v_mps=v, beta_rad=beta, beta_sigma_rad=beta_sig,
         current_n_mps=cn, current_e_mps=ce, current_sigma_mps=cur_sig,
         tws_mps=np.asarray(tws, dtype=float), twa_rad=np.asarray(twa, dtype=float),
         twd_rad=np.asarray(twd, dtype=float), tws_sigma_mps=np.asarray(e_tws, dtype=float),
         twa_sigma_rad=np.asarray(e_twa, dtype=float), twd_sigma_rad=np.asarray(e_twd, dtype=float),
         heading_source=hsrc, wind_source=wsrc, warnings=tuple(warnings),
+        engine_rpm=np.asarray(track.engine_rpm, dtype=float).copy(),
     )
+
+
+def _leeway(cfg: EstimatorConfig, heel_rad: float, u_mps: float,
+            awa_rad: float = math.nan) -> float:
+    """The leeway model of the configuration (rad, signed like the heel), times its
+    ``leeway_scale``."""
+    if cfg.leeway_model is not None:
+        return cfg.leeway_scale * cfg.leeway_model.leeway_rad(heel_rad, u_mps, awa_rad)
+    u_kn = max(u_mps / KN, 0.5)
+    return cfg.leeway_scale * math.radians(cfg.leeway_k * math.degrees(heel_rad) / u_kn**2)
+
+
+def stw_factor_at(cfg: EstimatorConfig, side: np.ndarray, heel_rad: np.ndarray) -> np.ndarray:
+    """The boat-speed calibration factor per sample (``side`` +1 starboard / -1 port)."""
+    f = np.full(np.shape(heel_rad), float(cfg.stw_factor))
+    h = np.degrees(np.abs(np.asarray(heel_rad, dtype=float)))
+    for sd, lo, hi, k in cfg.stw_factors:
+        m = (np.asarray(side) == sd) & (h >= lo) & (h < hi)
+        f[m] = k
+    return f
+
+
+def _calibrated(track: Track, cfg: EstimatorConfig) -> Track:
+    """The track with the configured AWA offset and boat-speed factors applied."""
+    if cfg.awa_offset_deg == 0.0 and cfg.stw_factor == 1.0 and not cfg.stw_factors:
+        return track
+    awa = wrap_pi(track.awa_rad - cfg.awa_offset_deg * _D2R)
+    side = np.where(np.isfinite(awa), np.sign(awa), np.nan)
+    side = np.where(np.isfinite(side), side, -np.sign(np.nan_to_num(track.heel_rad)))
+    stw = track.stw_mps * stw_factor_at(cfg, side, np.nan_to_num(track.heel_rad))
+    return replace(track, awa_rad=awa, stw_mps=stw)
 
 
 def with_constant_wind(est: EstimatedState, tws_mps: float, twd_rad: float) -> EstimatedState:
