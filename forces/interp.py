@@ -103,6 +103,8 @@ class Cubic:
     coef: Arr
     slope_lo: Arr
     slope_hi: Arr
+    step: float = 0.0  # the knot spacing when uniform (no search), else 0
+    linear: bool = False  # any end slope non-zero (extrapolation along the tangent)
     _lists: tuple = field(default=(), repr=False)
 
     @property
@@ -111,11 +113,13 @@ class Cubic:
 
     def __call__(self, x: Arr | float) -> Arr:
         """Values at ``x`` (any shape): shape ``x.shape + channels``."""
-        return cubic_eval(self.knots, self.coef, self.slope_lo, self.slope_hi, x)
+        return cubic_eval(self.knots, self.coef, self.slope_lo, self.slope_hi, x, 0,
+                          self.step, self.linear)
 
     def derivative(self, x: Arr | float) -> Arr:
         """First derivative d/dx at ``x`` (shape ``x.shape + channels``)."""
-        return cubic_eval(self.knots, self.coef, self.slope_lo, self.slope_hi, x, deriv=1)
+        return cubic_eval(self.knots, self.coef, self.slope_lo, self.slope_hi, x, 1,
+                          self.step, True)
 
     def scalar(self, x: float) -> float:
         """The same value for a single-channel cubic and a Python float (fast paths)."""
@@ -140,15 +144,16 @@ def locate(knots: Arr, x: Arr) -> tuple[NDArray[np.intp], Arr]:
     """Interval index i (clipped to 0 .. n-2) and normalised position t of ``x`` on
     ``knots``; ``x`` is clipped to the knot range first (t in [0, 1])."""
     kn = np.asarray(knots, dtype=float)
-    xc = np.clip(np.asarray(x, dtype=float), kn[0], kn[-1])
-    i = np.clip(np.searchsorted(kn, xc, side="right") - 1, 0, kn.size - 2)
+    xc = np.minimum(np.maximum(np.asarray(x, dtype=float), kn[0]), kn[-1])
+    i = np.minimum(np.searchsorted(kn, xc, side="right") - 1, kn.size - 2)
+    i = np.maximum(i, 0)
     t = (xc - kn[i]) / (kn[i + 1] - kn[i])
     return i, t
 
 
 def locate_uniform(x0: float, step: float, n: int, x: Arr) -> tuple[NDArray[np.intp], Arr]:
     """:func:`locate` on the uniform knots ``x0 + k step`` (k = 0 .. n-1): no search."""
-    f = np.clip((np.asarray(x, dtype=float) - x0) / step, 0.0, n - 1.0)
+    f = np.minimum(np.maximum((np.asarray(x, dtype=float) - x0) * (1.0 / step), 0.0), n - 1.0)
     i = np.minimum(f.astype(np.intp), n - 2)
     return i, f - i
 
@@ -164,13 +169,20 @@ def horner_deriv(c: Arr, t: Arr) -> Arr:
 
 
 def cubic_eval(knots: Arr, coef: Arr, slope_lo: Arr, slope_hi: Arr, x: Arr | float,
-               deriv: int = 0) -> Arr:
-    """Evaluate a :class:`Cubic`'s arrays at ``x`` (value, or derivative with ``deriv=1``)."""
+               deriv: int = 0, step: float = 0.0, linear: bool = True) -> Arr:
+    """Evaluate a :class:`Cubic`'s arrays at ``x`` (value, or derivative with ``deriv=1``);
+    ``step`` > 0: uniform knots (index arithmetic instead of a search); ``linear`` False:
+    both end slopes are 0 (no extrapolation terms)."""
     x = np.asarray(x, dtype=float)
-    i, t = locate(knots, x)
+    if step > 0.0:
+        i, t = locate_uniform(float(knots[0]), step, knots.size, x)
+    else:
+        i, t = locate(knots, x)
     ch = coef.ndim - 2
     c = coef[i]  # x.shape + channels + (4,)
-    tt = t.reshape(t.shape + (1,) * ch)
+    tt = t.reshape(t.shape + (1,) * ch) if ch else t
+    if deriv == 0 and not linear:
+        return horner(c, tt)
     xx = x.reshape(x.shape + (1,) * ch)
     lo = np.minimum(xx - knots[0], 0.0)
     hi = np.maximum(xx - knots[-1], 0.0)
@@ -214,7 +226,10 @@ def hermite(x: Arr, y: Arr, dydx: Arr, extrapolate: str | tuple[str, str] = "hol
         raise ValueError("knots must be one increasing array of at least two values")
     coef = hermite_coefficients(x, y, dydx)
     lo, hi = _end_slopes(x, coef, _ext(extrapolate))
-    return Cubic(knots=x, coef=coef, slope_lo=lo, slope_hi=hi)
+    h = np.diff(x)
+    step = float(h[0]) if np.all(np.abs(h - h[0]) <= 1e-12 * max(abs(h[0]), 1.0)) else 0.0
+    return Cubic(knots=x, coef=coef, slope_lo=lo, slope_hi=hi, step=step,
+                 linear=bool(np.any(lo != 0.0) or np.any(hi != 0.0)))
 
 
 def pchip(x: Arr, y: Arr, extrapolate: str | tuple[str, str] = "hold") -> Cubic:

@@ -123,7 +123,16 @@ def test_kheff_2023_end_points():
 def test_f_cdmult_and_twist():
     assert float(f_cdmult(1.0)) == pytest.approx(1.06)
     assert float(f_cdmult(0.9)) == pytest.approx(1.0)
-    assert float(f_cdmult(0.625)) == pytest.approx(0.5 * (1.055 + 1.048))
+    # between breakpoints on the PCHIP (C1): secants per unit FLAT -0.1 (0.55-0.60), -0.14
+    # (0.60-0.65), -0.26 (0.65-0.70); slopes 2/(1/-0.1 + 1/-0.14) = -0.11667 at 0.60 and
+    # 2/(1/-0.14 + 1/-0.26) = -0.18200 at 0.65; Hermite midpoint
+    # 0.5 (1.055 + 1.048) + 0.05 (-0.11667 + 0.18200) / 8 = 1.051908
+    assert float(f_cdmult(0.625)) == pytest.approx(
+        0.5 * (1.055 + 1.048) + 0.05 * (2 / (1 / -0.1 + 1 / -0.14)
+                                        - 2 / (1 / -0.14 + 1 / -0.26)) / 8)
+    # the table's minimum at FLAT 0.90 is kept with a zero slope (no kink to stick to)
+    e = 1e-6
+    assert abs(float(f_cdmult(0.9 + e) - f_cdmult(0.9 - e))) < 1e-9
     # eq. 5.49 at flat 0.5, frac 0.8: 1 - 0.406*0.5 - 0.902*0.5*0.2 = 0.7068
     assert float(twist_factor(0.5, 0.8)) == pytest.approx(0.7068)
     assert math.isclose(float(twist_factor(1.0, 0.5)), 1.0)

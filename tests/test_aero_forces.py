@@ -47,9 +47,20 @@ def test_collective_clmax_by_hand(yd41):
                               np.array([1.0]), np.array([1.0]))
     expect = (1.376569 * a_m + 1.45 * a_j) / (a_m + a_j)
     assert c["clmax"][0] == pytest.approx(expect, abs=2e-6)
-    # CD0max (5.36): main M 0.03259 (1 - 0.37065) + 0.02586 * 0.37065 = 0.030096;
-    # jib at 28: 0.037 + (0.25 - 0.037)/23 = 0.046261
-    assert c["cd0max"][0] == pytest.approx((0.030096 * a_m + 0.046261 * a_j) / (a_m + a_j),
+    # CD0max (5.36): main M 0.03259 (1 - 0.37065) + 0.02586 * 0.37065 = 0.030096 (28 deg is
+    # a Table 5.1 breakpoint); jib at 28 on the PCHIP of Table 5.4 (27: 0.037, 50: 0.25):
+    # secants 0.006/7 (20-27), 0.213/23 (27-50), 0.01 (50-60); slopes (weighted harmonic
+    # means) d27 = 90 / (53/(0.006/7) + 37/(0.213/23)) = 0.0013672,
+    # d50 = 99 / (43/(0.213/23) + 56/0.01) = 0.0096650; Hermite at t = 1/23 of the 23-deg
+    # interval: 0.037 + t 23 d27 + t^2 (3*0.213 - 2*23 d27 - 23 d50)
+    #           + t^3 (-2*0.213 + 23 d27 + 23 d50) = 0.039022
+    d27 = 90 / (53 / (0.006 / 7) + 37 / (0.213 / 23))
+    d50 = 99 / (43 / (0.213 / 23) + 56 / 0.01)
+    t = 1 / 23
+    cd_jib = (0.037 + t * 23 * d27 + t**2 * (3 * 0.213 - 2 * 23 * d27 - 23 * d50)
+              + t**3 * (-2 * 0.213 + 23 * d27 + 23 * d50))
+    assert cd_jib == pytest.approx(0.039022, abs=1e-6)
+    assert c["cd0max"][0] == pytest.approx((0.030096 * a_m + cd_jib * a_j) / (a_m + a_j),
                                            abs=2e-6)
 
 

@@ -90,8 +90,36 @@ def test_composite_length_table_6_1():
     # Fn 0.35: 0.5 RRLSM4 + 0.5 RRLSM6 = 11.5 ; Fn 0.45: 0.15*10 + 0.85*11 = 10.85
     assert residuary.composite_length(0.35, 10.0, 11.0, 12.0) == pytest.approx(11.5)
     assert residuary.composite_length(0.45, 10.0, 11.0, 12.0) == pytest.approx(10.85)
-    # continuous (linear) in between: Fn 0.375 -> 0.25 RRLSM6 + 0.75 RRLSM4 = 11.25
-    assert residuary.composite_length(0.375, 10.0, 11.0, 12.0) == pytest.approx(11.25)
+    # between the columns: PCHIP (C1), not the doc's straight lines. Fn 0.375: secants per
+    # unit Fn -10 (0.30-0.35), -10 (0.35-0.40), -3 (0.40-0.45); slopes -10 at 0.35 and
+    # 2 / (1/-10 + 1/-3) = -4.615 at 0.40; Hermite midpoint
+    # 11.25 + 0.05 (-10 + 4.615) / 8 = 11.2163 (the straight line gives 11.25)
+    assert residuary.composite_length(0.375, 10.0, 11.0, 12.0) == pytest.approx(
+        11.25 + 0.05 * (-10.0 - 2.0 / (1 / -10.0 + 1 / -3.0)) / 8.0)
+    # no slope break at the phase boundaries (Fn 0.3, 0.35, 0.4, 0.45, 0.5)
+    e = 1e-7
+    for f in (0.3, 0.35, 0.4, 0.45, 0.5):
+        left = (residuary.composite_length(f, 10.0, 11.0, 12.0)
+                - residuary.composite_length(f - e, 10.0, 11.0, 12.0)) / e
+        right = (residuary.composite_length(f + e, 10.0, 11.0, 12.0)
+                 - residuary.composite_length(f, 10.0, 11.0, 12.0)) / e
+        assert right == pytest.approx(left, abs=1e-4)
+
+
+def test_surface_c1_across_lvr_btr_and_fn_nodes():
+    # first derivatives continuous across grid lines of all three axes (bilinear had kinks)
+    e = 1e-6
+    for fn, lvr, btr, axis in ((0.4, 5.1, 4.0, 1), (0.45, 5.5, 4.12, 2), (0.35, 5.55, 4.0, 0)):
+        x = np.array([fn, lvr, btr])
+
+        def f(dx, _x=x, _a=axis):
+            y = _x.copy()
+            y[_a] += dx
+            return float(residuary.rr_surface_value(*y))
+
+        left = (f(0.0) - f(-e)) / e
+        right = (f(e) - f(0.0)) / e
+        assert right == pytest.approx(left, rel=1e-3, abs=1e-3)
 
 
 def test_material_length_factor_upwind_only():

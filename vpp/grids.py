@@ -53,15 +53,23 @@ BEAT_ALT_DEG = (36.0, 48.0, np.nan)  # other starting angles (the VMG curve may 
 RUN_ALT_DEG = (140.0, 150.0, 174.0)
 
 
-def as_model(boat: Any) -> VPPModel:
-    """A :class:`VPPModel` from a model, a ``Boat`` or a boat-file path."""
+def as_model(boat: Any, sea: str | None = None, rr_method: str | None = None) -> VPPModel:
+    """A :class:`VPPModel` from a model, a ``Boat`` or a boat-file path, in sea state ``sea``
+    ("orc" | "flat"; None: the model's own, else "orc") with the residuary route
+    ``rr_method`` (None: the model's own, else the boat file's ``hull.rr_method``). A built
+    :class:`BoatForces` with another sea state or route is rebuilt (its aero model reused)."""
     if hasattr(boat, "orc") and hasattr(boat, "sail_sets"):
-        return boat
+        same = (sea is None or getattr(boat, "sea", "orc") == sea) and (
+            rr_method is None or getattr(boat, "rr_method", "orc") == rr_method)
+        if same or not isinstance(boat, BoatForces):
+            return boat
+        return BoatForces(boat.boat, aero=boat.aero, sea=sea or boat.sea,
+                          rr_method=rr_method or boat.rr_method)
     if isinstance(boat, str | Path):
         from yachtsim.forces.boat import load_boat
 
         boat = load_boat(boat)
-    return BoatForces(boat)
+    return BoatForces(boat, sea=sea or "orc", rr_method=rr_method)
 
 
 def default_sail_sets(model: VPPModel) -> list[int]:
@@ -294,13 +302,15 @@ def solve_polar(boat: Any, tws_kn: Sequence[float] = DEFAULT_TWS_KN,
                 twa_deg: Sequence[float] = DEFAULT_TWA_DEG, mode: str = "orc",
                 check_optimality: bool = False,
                 progress: Callable[[int, int], None] | None = None,
-                chunk_points: int = 400) -> Polar:
-    """Polar of ``boat`` on a TWS x TWA grid plus the optimum beat and run per TWS.
+                chunk_points: int = 400, sea: str | None = None,
+                rr_method: str | None = None) -> Polar:
+    """Polar of ``boat`` on a TWS x TWA grid plus the optimum beat and run per TWS, in sea
+    state ``sea`` ("orc" | "flat") with the residuary route ``rr_method`` (:func:`as_model`).
 
     Grids larger than ``chunk_points`` base points are solved in chunks of whole TWS rows
     (``progress(done, total)`` is called after each).
     """
-    model = as_model(boat)
+    model = as_model(boat, sea, rr_method)
     tws_kn = np.asarray(tws_kn, dtype=float).reshape(-1)
     twa_deg = np.asarray(twa_deg, dtype=float).reshape(-1)
     _check_grid(tws_kn, twa_deg)
@@ -398,7 +408,9 @@ def _to_polar(model: VPPModel, parts: list[PointResults], tws_kn: Arr, twa_deg: 
     stats = {k: v for p in parts for k, v in p.stats.items()}
     eqs = ["drive_minus_drag", "heeling_minus_righting"] if mode == "orc" else \
         ["surge", "sway", "roll", "yaw"]
-    meta: dict[str, Any] = {"solver": {"mode": mode, **stats},
+    meta: dict[str, Any] = {"sea": str(getattr(model, "sea", "orc")),
+                            "rr_method": str(getattr(model, "rr_method", "orc")),
+                            "solver": {"mode": mode, **stats},
                             "residual_equations": eqs,
                             "residuals_rel": rvec[:, :na, :].tolist(),
                             "beat_residuals_rel": rvec[:, na, :].tolist(),
@@ -472,10 +484,10 @@ class SteadyState:
 
 
 def steady_state(boat: Any, tws_ms: float, twa_rad: float, mode: str = "balanced",
-                 sail_set: int | str | None = None) -> SteadyState:
+                 sail_set: int | str | None = None, sea: str | None = None) -> SteadyState:
     """Optimised steady state at (TWS, TWA): the best sail set (or the one given), the
     optimal FLAT / REEF / crew. Never raises on non-convergence: check ``converged``."""
-    model = as_model(boat)
+    model = as_model(boat, sea)
     sets = None
     if sail_set is not None:
         idx = model.sail_sets.index(sail_set) if isinstance(sail_set, str) else int(sail_set)
@@ -540,10 +552,10 @@ class TrimTable:
 
 def trim_table(boat: Any, tws_kn: Sequence[float] = (4, 6, 8, 10, 12, 14, 16, 20, 25),
                twa_deg: Sequence[float] = tuple(range(30, 181, 10)),
-               mode: str = "orc") -> TrimTable:
+               mode: str = "orc", sea: str | None = None) -> TrimTable:
     """Auto-trim table for the simulator: optimal FLAT, REEF, crew and sail set per (TWS,
     TWA) with the apparent wind of each solved point."""
-    model = as_model(boat)
+    model = as_model(boat, sea)
     tws = np.asarray(tws_kn, dtype=float) * KNOT
     twa = np.asarray(twa_deg, dtype=float) * DEG
     tt, aa = np.meshgrid(tws, twa, indexing="ij")
@@ -558,10 +570,10 @@ def trim_table(boat: Any, tws_kn: Sequence[float] = (4, 6, 8, 10, 12, 14, 16, 20
                      converged=r.converged.reshape(shp))
 
 
-def optimum_vmg(boat: Any, tws_ms: float, downwind: bool = False, mode: str = "orc"
-                ) -> dict[str, Any]:
+def optimum_vmg(boat: Any, tws_ms: float, downwind: bool = False, mode: str = "orc",
+                sea: str | None = None) -> dict[str, Any]:
     """Optimum beat (or run) at one TWS: angle and VMG with the trim (one small solve)."""
-    model = as_model(boat)
+    model = as_model(boat, sea)
     kind = OBJ_VMG_DOWN if downwind else OBJ_VMG_UP
     start = (RUN_START_DEG if downwind else BEAT_START_DEG) * DEG
     r = solve_points(model, np.array([tws_ms]), np.array([start]), np.array([kind]), mode=mode)

@@ -113,14 +113,17 @@ class BoatForces:
     about the origin (x = LCB, z = waterline), exactly the simulator's forces (so no added
     resistance in waves and no rail-under drag, which only ``resistance_orc`` has), and adds
     the hydrostatic + crew righting moment as a roll couple. Already built ``aero`` /
-    ``hydro`` models may be passed in.
+    ``hydro`` models may be passed in. ``sea`` ("orc" | "flat") and ``rr_method`` (None: the
+    boat file's ``hull.rr_method``) go to ``build_hydro``: the one place they enter the
+    force model.
     """
 
     yaw_axis = "vertical"
     """Balanced-mode sway / yaw equations: "vertical" (horizontal sway force, yaw about the
     earth vertical: pitch trim takes the rest) or "body" (body-axis Y and N)."""
 
-    def __init__(self, boat: Any, aero: Any = None, hydro: Any = None) -> None:
+    def __init__(self, boat: Any, aero: Any = None, hydro: Any = None, sea: str = "orc",
+                 rr_method: str | None = None) -> None:
         from yachtsim.forces.aero import build_aero
         from yachtsim.forces.boat import hull_parameters
         from yachtsim.forces.hydro import build_hydro
@@ -128,7 +131,9 @@ class BoatForces:
         self.boat = boat
         self.hp = hull_parameters(boat)
         self.aero = build_aero(boat) if aero is None else aero
-        self.hydro = build_hydro(boat) if hydro is None else hydro
+        self.hydro = build_hydro(boat, rr_method=rr_method, sea=sea) if hydro is None else hydro
+        self.sea = str(getattr(self.hydro, "sea", sea))
+        self.rr_method = str(getattr(self.hydro, "rr_method", rr_method or "orc"))
         self.sail_sets = tuple(self.aero.sail_sets)
         spin = {s.name for s in boat.spinnakers}
         fly = {s.name for s in boat.flying_headsails}

@@ -1,17 +1,22 @@
 """Single-sail coefficient tables (ORC Tables 5.1-5.9) and their selection (Tables 5.2, 5.5).
 
-Every table is resampled once onto the 1-degree grid :data:`AWA_GRID_DEG` (0 ... 180 deg).
-All breakpoints of Tables 5.1-5.9 are whole degrees, so linear interpolation on this grid is
-identical to linear interpolation of the original tables (outside a table's range the end
-value is held, as ``np.interp`` does). Run time then needs one gather per call.
+Each sail's final table (the L/H/M blend, low-tech and furling deltas, battens, the
+HHW/HLP interpolation of Table 5.9: all applied at the table's own breakpoints) is joined by
+PCHIP (``forces.interp``: C1, never overshooting a tabulated value, so no trim or angle
+optimum sticks to a table breakpoint) and stored once on the 1-degree grid
+:data:`AWA_GRID_DEG` (0 ... 180 deg) as values and slopes. All breakpoints of Tables
+5.1-5.9 are whole degrees, so the cubic Hermite on this grid IS the PCHIP of the original
+table (outside a table's range the end value is held). Run time needs one gather per call.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.boat.model import RigConfig
 
 AWA_GRID_DEG = np.arange(0.0, 181.0, 1.0)
@@ -19,8 +24,22 @@ AWA_GRID_DEG = np.arange(0.0, 181.0, 1.0)
 
 
 def on_grid(beta_deg: list[float] | np.ndarray, values: list[float] | np.ndarray) -> np.ndarray:
-    """Linear interpolation of a table onto :data:`AWA_GRID_DEG` (ends held)."""
-    return np.interp(AWA_GRID_DEG, np.asarray(beta_deg, float), np.asarray(values, float))
+    """The PCHIP of a table at the nodes of :data:`AWA_GRID_DEG` (ends held)."""
+    return interp.on_uniform_grid(np.asarray(beta_deg, float), np.asarray(values, float),
+                                  AWA_GRID_DEG)[0]
+
+
+def on_grid_slopes(beta_deg: list[float] | np.ndarray,
+                   values: list[float] | np.ndarray) -> np.ndarray:
+    """Its slopes (per degree) at the same nodes (0 outside the table)."""
+    return interp.on_uniform_grid(np.asarray(beta_deg, float), np.asarray(values, float),
+                                  AWA_GRID_DEG)[1]
+
+
+def _coeffs(beta: Any, cl: Any, cd: Any, kp: float, label: str) -> SailCoefficients:
+    b = np.asarray(beta, float)
+    return SailCoefficients(on_grid(b, cl), on_grid(b, cd), kp, label,
+                            on_grid_slopes(b, cl), on_grid_slopes(b, cd))
 
 
 # ---- Table 5.1: mainsail -----------------------------------------------------------------
@@ -105,6 +124,8 @@ class SailCoefficients:
     cd0: np.ndarray
     kp: float
     label: str  # e.g. "mainsail H (Table 5.1)"
+    dcl: np.ndarray  # slopes per degree at the grid nodes (the C1 table)
+    dcd0: np.ndarray
 
 
 def f_coef(fractionality: float) -> float:
@@ -163,8 +184,8 @@ def mainsail_coefficients(letter: str, fractionality: float, low_tech: bool,
                           mizzen: bool = False) -> SailCoefficients:
     """Table 5.1 set L/H or the medium blend (5.6) with f_coef (5.5); low-tech credit
     (Table 5.3: lift reduced by dcl, drag increased by dcd)."""
-    cl_lo, cl_hi = on_grid(MAIN_BETA, MAIN_CL_LOW), on_grid(MAIN_BETA, MAIN_CL_HI)
-    cd_lo, cd_hi = on_grid(MAIN_BETA, MAIN_CD_LOW), on_grid(MAIN_BETA, MAIN_CD_HI)
+    cl_lo, cl_hi = np.array(MAIN_CL_LOW), np.array(MAIN_CL_HI)
+    cd_lo, cd_hi = np.array(MAIN_CD_LOW), np.array(MAIN_CD_HI)
     if letter == "L":
         cl, cd, lab = cl_lo, cd_lo, "L"
     elif letter == "H":
@@ -175,18 +196,18 @@ def mainsail_coefficients(letter: str, fractionality: float, low_tech: bool,
         cd = cd_lo * (1 - f / 2) + cd_hi * f / 2
         lab = f"M (f_coef {f:.4f})"
     if low_tech:
-        cl = cl - on_grid(MAIN_BETA, MAIN_LOWTECH_DCL)
-        cd = cd + on_grid(MAIN_BETA, MAIN_LOWTECH_DCD)
+        cl = cl - np.array(MAIN_LOWTECH_DCL)
+        cd = cd + np.array(MAIN_LOWTECH_DCD)
         lab += " low-tech"
     name = "mizzen (mainsail L, Table 5.1)" if mizzen else f"mainsail {lab} (Table 5.1)"
-    return SailCoefficients(cl, cd, KP_MAIN, name)
+    return _coeffs(MAIN_BETA, cl, cd, KP_MAIN, name)
 
 
 def jib_coefficients(letter: str, fractionality: float, roller_furling: bool,
                      low_tech: bool) -> SailCoefficients:
     """Table 5.4 set L/H or the medium blend (5.9); roller-furling and low-tech deltas."""
-    cl_lo, cl_hi = on_grid(JIB_BETA, JIB_CL_LOW), on_grid(JIB_BETA, JIB_CL_HI)
-    cd = on_grid(JIB_BETA, JIB_CD)
+    cl_lo, cl_hi = np.array(JIB_CL_LOW), np.array(JIB_CL_HI)
+    cd = np.array(JIB_CD)
     if letter == "L":
         cl, lab = cl_lo, "L"
     elif letter == "H":
@@ -195,27 +216,26 @@ def jib_coefficients(letter: str, fractionality: float, roller_furling: bool,
         f = f_coef(fractionality)
         cl = cl_lo * f + cl_hi * (1 - f)
         lab = f"M (f_coef {f:.4f})"
-    dcl = on_grid(JIB_BETA, JIB_FURL_DCL)
+    dcl = np.array(JIB_FURL_DCL)
     if roller_furling:
         cl = cl - dcl
         lab += " roller-furling"
     if low_tech:
         cl = cl - JIB_LOWTECH_FRACTION * dcl
         lab += " low-tech"
-    return SailCoefficients(cl, cd.copy(), KP_JIB, f"jib {lab} (Table 5.4)")
+    return _coeffs(JIB_BETA, cl, cd, KP_JIB, f"jib {lab} (Table 5.4)")
 
 
 def spinnaker_coefficients(kind: str) -> SailCoefficients:
     """Tables 5.6 (symmetric), 5.7 (asymmetric on the centreline), 5.8 (asymmetric on a pole)."""
     if kind == "symmetric":
-        return SailCoefficients(on_grid(SPI_BETA, SYM_CL), on_grid(SPI_BETA, SYM_CD), KP_SYM,
-                                "symmetric spinnaker (Table 5.6)")
+        return _coeffs(SPI_BETA, SYM_CL, SYM_CD, KP_SYM, "symmetric spinnaker (Table 5.6)")
     if kind == "asymmetric_centreline":
-        return SailCoefficients(on_grid(SPI_BETA, ASC_CL), on_grid(SPI_BETA, ASC_CD), KP_ASC,
-                                "asymmetric spinnaker on centreline (Table 5.7)")
+        return _coeffs(SPI_BETA, ASC_CL, ASC_CD, KP_ASC,
+                       "asymmetric spinnaker on centreline (Table 5.7)")
     if kind == "asymmetric_pole":
-        return SailCoefficients(on_grid(SPI_BETA, ASP_CL), on_grid(SPI_BETA, ASP_CD), KP_ASP,
-                                "asymmetric spinnaker on pole (Table 5.8)")
+        return _coeffs(SPI_BETA, ASP_CL, ASP_CD, KP_ASP,
+                       "asymmetric spinnaker on pole (Table 5.8)")
     raise ValueError(kind)
 
 
@@ -241,4 +261,4 @@ def flying_coefficients(ratio: float, battens: bool) -> SailCoefficients:
         lab += " battened"
     w = flying_weight(ratio)
     kp = KP_JIB * (1 - w) + KP_ASC * w
-    return SailCoefficients(on_grid(FHS_BETA, cl), on_grid(FHS_BETA, cd), kp, lab)
+    return _coeffs(FHS_BETA, cl, cd, kp, lab)

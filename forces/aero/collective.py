@@ -22,6 +22,10 @@ set. For the sails of set k at |AWA| beta:
 
 kheff (2023): the digitised pre-2023 curve (``forces/data/kheff_pre2023_digitised.csv``)
 rescaled to 1.45 at 20 deg and 0.80 at 80 deg (held at 0.80 beyond 90 deg).
+
+Every table here (the sails' CL/CD0 and blanketing on the 1-degree AWA grid, kheff,
+f_cdmult) is a C1 cubic (``forces.interp``); the run-time lookups are one gather and a
+Horner polynomial.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.aero.coefficients import AWA_GRID_DEG
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -60,23 +65,42 @@ def kheff_pre2023() -> tuple[np.ndarray, np.ndarray]:
 
 
 @lru_cache(maxsize=1)
-def kheff_table() -> np.ndarray:
-    """kheff 2023 on :data:`AWA_GRID_DEG` (see module docstring)."""
+def kheff_curve() -> interp.Cubic:
+    """kheff 2023 (see module docstring) as a C1 curve of AWA in degrees: PCHIP through the
+    rescaled digitised points, held outside them."""
     awa, k = kheff_pre2023()
-    k20 = float(np.interp(20.0, awa, k))
+    k20 = float(interp.pchip(awa, k)(20.0))
     scale = (KHEFF_2023_AT_20 - KHEFF_2023_AT_80) / (k20 - KHEFF_2023_AT_80)
     new = KHEFF_2023_AT_80 + (k - KHEFF_2023_AT_80) * scale
-    return np.interp(AWA_GRID_DEG, awa, new)
+    return interp.pchip(awa, new, "hold")
+
+
+@lru_cache(maxsize=1)
+def kheff_table() -> np.ndarray:
+    """kheff 2023 at the nodes of :data:`AWA_GRID_DEG`."""
+    return kheff_curve()(AWA_GRID_DEG)
+
+
+@lru_cache(maxsize=1)
+def kheff_coefficients() -> np.ndarray:
+    """(180, 4): the same C1 curve as cubics per 1-degree interval of the AWA grid."""
+    c = kheff_curve()
+    return interp.hermite_coefficients(AWA_GRID_DEG, c(AWA_GRID_DEG), c.derivative(AWA_GRID_DEG))
 
 
 def kheff(awa_deg: np.ndarray) -> np.ndarray:
     """kheff(AWA) (ORC 5.4.3, revised 2023)."""
-    return np.interp(awa_deg, AWA_GRID_DEG, kheff_table())
+    return kheff_curve()(np.clip(awa_deg, 0.0, 180.0))
+
+
+F_CDMULT_CURVE = interp.pchip(FLAT_TABLE, F_CDMULT, "hold")
+"""f_cdmult(FLAT) as a C1 curve (PCHIP through the ORC 5.4.3 table; ends held): with the
+table's straight lines the optimal FLAT sticks to its breakpoints (0.90, 0.95)."""
 
 
 def f_cdmult(flat: np.ndarray) -> np.ndarray:
-    """ORC 5.4.3 f_cdmult(FLAT), linear in the table, ends held."""
-    return np.interp(flat, FLAT_TABLE, F_CDMULT)
+    """ORC 5.4.3 f_cdmult(FLAT) (:data:`F_CDMULT_CURVE`)."""
+    return F_CDMULT_CURVE(flat)
 
 
 def eff_span_corr(roach: np.ndarray, fractionality: np.ndarray, overlap: np.ndarray
@@ -109,8 +133,7 @@ def sail_set_coefficients(m: AeroModel, k: np.ndarray, beta_deg: np.ndarray,
     b = np.clip(beta_deg, 0.0, 180.0)
     i0 = np.minimum(b.astype(np.intp), 179)
     fr = b - i0
-    t0 = m.tab[k, :, i0]
-    t = t0 + (m.tab[k, :, i0 + 1] - t0) * fr[:, None, None]  # (N, S, 5)
+    t = interp.horner(m.tabc[k, :, i0], fr[:, None, None])  # (N, S, 5): the C1 tables
     cl_i = t[..., 4] if body else t[..., 0]
     cd_i = t[..., 1]
     isj = m.is_jib_set[k]
@@ -155,12 +178,12 @@ def sail_set_coefficients(m: AeroModel, k: np.ndarray, beta_deg: np.ndarray,
     hoist = m.hoist_m[k] * s_l
     frac = hoist / mainhead
     overlap = lpg / m.j_m * m.has_headsail[k]
-    kh = m.kheff_tab[i0] + (m.kheff_tab[i0 + 1] - m.kheff_tab[i0]) * fr
+    kh = interp.horner(m.kheff_c[i0], fr)
     top = np.where(hoist > mainhead, 0.5 * (hoist + mainhead), mainhead)
     heff_up = eff_span_corr(m.roach, frac, overlap) * kh * (top + m.hbi_m)
     heff = heff_up + m.w_down[k] * (m.heff_spi_m[k] * reef_o - heff_up)
     fl = np.clip(flat, 0.0, 1.0)
-    fcdm = np.interp(fl, FLAT_TABLE, F_CDMULT)
+    fcdm = F_CDMULT_CURVE(fl)
     cd = (cd0max - jibcd + jibcd * fl * fcdm
           + (kpcl2 + clmax * clmax * a_ref / (math.pi * heff * heff)) * fl * fl * fcdm)
     zc = (zc - isj * (1.0 - ftj) * 0.05 * m.ig_m) * twist_factor(fl, m.twist_frac[k])

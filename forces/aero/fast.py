@@ -11,29 +11,23 @@ drift apart silently.
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from yachtsim.forces.aero.collective import F_CDMULT, FLAT_TABLE
+from yachtsim.forces.aero.collective import F_CDMULT_CURVE
 from yachtsim.forces.constants import KNOT, RHO_AIR
 from yachtsim.forces.wind import Z0_M, Z_MIN_M, ZREF_M
 
 if TYPE_CHECKING:  # pragma: no cover
     from yachtsim.forces.aero.model import AeroModel
 
-_FLAT = [float(x) for x in FLAT_TABLE]
-_FCD = [float(x) for x in F_CDMULT]
 _LOGREF = math.log(ZREF_M / Z0_M)
 
 
 @dataclass(frozen=True)
 class _SlotF:
-    cl: list[float]
-    cd: list[float]
-    bkb: list[float]
-    bks: list[float]
-    clb: list[float]
+    co: list[tuple[float, ...]]  # per 1-deg interval: 4 cubic coefficients x (cl, cd0, bk_base,
+    # bk_shape, cl_body) = AeroModel.tabc of this slot
     kp: float
     area: float
     zd: float
@@ -67,7 +61,7 @@ class _SetF:
 @dataclass(frozen=True)
 class FastTables:
     sets: tuple[_SetF, ...]
-    kheff: list[float]
+    kheff: list[tuple[float, ...]]  # AeroModel.kheff_c
     windage: list[tuple[float, ...]]
 
 
@@ -83,10 +77,9 @@ def fast_tables(m: AeroModel) -> FastTables:
         for b in range(m.tab.shape[1]):
             if m.area_full[a, b] <= 0.0:
                 continue
-            t = m.tab[a, b]
+            co = [tuple(row) for row in m.tabc[a, b].reshape(m.tabc.shape[2], 20).tolist()]
             slots.append(_SlotF(
-                t[:, 0].tolist(), t[:, 1].tolist(), t[:, 2].tolist(), t[:, 3].tolist(),
-                t[:, 4].tolist(), float(m.kp[a, b]), float(m.area_full[a, b]),
+                co, float(m.kp[a, b]), float(m.area_full[a, b]),
                 float(m.z_datum[a, b]), float(m.zce_full[a, b]), float(m.x_ce[a, b]),
                 int(m.mode[a, b]), float(m.c_const[a, b]), float(m.jib_mask[a, b]),
                 float(m.spin_mask[a, b])))
@@ -96,7 +89,7 @@ def fast_tables(m: AeroModel) -> FastTables:
             float(m.has_headsail[a]), float(m.w_down[a]), float(m.heff_spi_m[a]),
             float(m.twist_frac[a]), float(m.z_ref_m[a]), float(m.x_ref_m[a]),
             tuple(float(x) for x in m.spi_const[a]), bool(m.spin_mask[a].any())))
-    return FastTables(tuple(out), m.kheff_tab.tolist(), wl)
+    return FastTables(tuple(out), [tuple(r) for r in m.kheff_c.tolist()], wl)
 
 
 def _rfm_reef(st: _SetF, reef: float) -> tuple[float, float, float]:
@@ -139,12 +132,13 @@ def coefficients_scalar(m: AeroModel, st: _SetF, beta_deg: float, aws: float, fl
         mult = shape * power
     a_ref = sum(areas)
     clmax = cd0max = kpcl2 = swf = zsum = xsum = jibcd = 0.0
+    kc = 16 if body else 0
     for s, a in zip(st.slots, areas, strict=True):
-        cl_t = s.clb if body else s.cl
-        cl = cl_t[i0] + (cl_t[i0 + 1] - cl_t[i0]) * fr
-        cd = s.cd[i0] + (s.cd[i0 + 1] - s.cd[i0]) * fr
-        bkb = s.bkb[i0] + (s.bkb[i0 + 1] - s.bkb[i0]) * fr
-        bks = s.bks[i0] + (s.bks[i0 + 1] - s.bks[i0]) * fr
+        c = s.co[i0]  # the C1 tables' cubics (forces.interp.horner, written out)
+        cl = c[kc] + fr * (c[kc + 1] + fr * (c[kc + 2] + fr * c[kc + 3]))
+        cd = c[4] + fr * (c[5] + fr * (c[6] + fr * c[7]))
+        bkb = c[8] + fr * (c[9] + fr * (c[10] + fr * c[11]))
+        bks = c[12] + fr * (c[13] + fr * (c[14] + fr * c[15]))
         bk = max(bkb - (s.c + s.jm * f_j) * bks, 0.0)
         w = bk * a * (mult if s.sm else 1.0) / a_ref
         clmax += cl * w
@@ -161,20 +155,14 @@ def coefficients_scalar(m: AeroModel, st: _SetF, beta_deg: float, aws: float, fl
     hoist = st.hoist * s_l
     frac = hoist / mainhead
     overlap = lpg / m.j_m * st.has_hs
-    kt = m.fast.kheff
-    kh = kt[i0] + (kt[i0 + 1] - kt[i0]) * fr
+    kt = m.fast.kheff[i0]
+    kh = kt[0] + fr * (kt[1] + fr * (kt[2] + fr * kt[3]))
     top = 0.5 * (hoist + mainhead) if hoist > mainhead else mainhead
     esc = 1.1 + 0.08 * (m.roach - 0.2) + 0.5 * (0.68 + 0.31 * frac + 0.075 * overlap - 1.1)
     heff_up = esc * kh * (top + m.hbi_m)
     heff = heff_up + st.w_down * (st.heff_spi * reef_o - heff_up)
     fl = min(max(flat, 0.0), 1.0)
-    j = bisect_right(_FLAT, fl) - 1
-    if j < 0:
-        fcdm = _FCD[0]
-    elif j >= len(_FLAT) - 1:
-        fcdm = _FCD[-1]
-    else:
-        fcdm = _FCD[j] + (_FCD[j + 1] - _FCD[j]) * (fl - _FLAT[j]) / (_FLAT[j + 1] - _FLAT[j])
+    fcdm = F_CDMULT_CURVE.scalar(fl)
     cd = (cd0max - jibcd + jibcd * fl * fcdm
           + (kpcl2 + clmax * clmax * a_ref / (math.pi * heff * heff)) * fl * fl * fcdm)
     d = 1.0 - fl

@@ -25,11 +25,13 @@ coefficients, CE 0.45 PY above the sheer: our assumptions).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.aero import blanketing as bkf
 from yachtsim.forces.aero import sail_geometry as sg
 from yachtsim.forces.aero.coefficients import (
@@ -42,7 +44,7 @@ from yachtsim.forces.aero.coefficients import (
     spinnaker_coefficients,
     table_cell,
 )
-from yachtsim.forces.aero.collective import kheff_table
+from yachtsim.forces.aero.collective import kheff_coefficients, kheff_table
 from yachtsim.forces.aero.depowering import (
     JIB_KNEE_LPG_OVER_J,
     MIN_JIB_LPG_OVER_J,
@@ -107,7 +109,8 @@ class AeroModel:
     warnings: tuple[str, ...]
     slots: tuple[str, ...]
     twa_min_rad: np.ndarray  # smallest TWA a set is meant for (jib downwind: 60 deg, 5.2.2)
-    tab: np.ndarray  # (n, S, 181, 5): cl, cd0, bk_base, bk_shape, cl_body
+    tab: np.ndarray  # (n, S, 181, 5): cl, cd0, bk_base, bk_shape, cl_body at the grid nodes
+    tabc: np.ndarray  # (n, S, 180, 5, 4): their C1 cubics per 1-deg interval (forces.interp)
     kp: np.ndarray
     area_full: np.ndarray
     z_datum: np.ndarray
@@ -141,6 +144,7 @@ class AeroModel:
     a_fore_m2: float
     x_mast_m: float
     kheff_tab: np.ndarray
+    kheff_c: np.ndarray  # (180, 4) C1 cubic of kheff per 1-deg interval
     windage: WindageModel
     info: dict[str, Any] = field(default_factory=dict)
     fast: Any = field(default=None, repr=False)  # forces.aero.fast.FastTables
@@ -184,11 +188,20 @@ def _rm25_kgm(boat: Boat, disp_kg: float | None) -> float | None:
     return None
 
 
-def _taper_body(cl: np.ndarray, first_beta: float) -> np.ndarray:
+def _taper_body(cl: np.ndarray, dcl: np.ndarray, first_beta: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The simulator's luffing taper of a lift table and its slope (per degree): smoothstep
+    ramps (C1) from 0 at AWA 0 to 1 at the table's first angle and from 1 at 175 deg to 0 at
+    180 deg."""
     b = AWA_GRID_DEG
-    lo = np.clip(b / first_beta, 0.0, 1.0) if first_beta > 0 else np.ones_like(b)
-    hi = np.clip((180.0 - b) / LUFF_TAPER_180_DEG, 0.0, 1.0)
-    return cl * lo * hi
+    if first_beta > 0:
+        x = np.clip(b / first_beta, 0.0, 1.0)
+        lo, dlo = x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x) / first_beta
+    else:
+        lo, dlo = np.ones_like(b), np.zeros_like(b)
+    y = np.clip((180.0 - b) / LUFF_TAPER_180_DEG, 0.0, 1.0)
+    hi, dhi = y * y * (3.0 - 2.0 * y), -6.0 * y * (1.0 - y) / LUFF_TAPER_180_DEG
+    return cl * lo * hi, dcl * lo * hi + cl * (dlo * hi + lo * dhi)
 
 
 def build_aero(boat: Boat) -> AeroModel:
@@ -464,8 +477,9 @@ def build_aero(boat: Boat) -> AeroModel:
     # ---- jib downwind ------------------------------------------------------------------------
     if jib is not None:
         c = spinnaker_coefficients("asymmetric_centreline")
-        jd = _Sail("headsail", "jib downwind", SailCoefficients(c.cl, c.cd0, c.kp,
-                   "jib downwind: asymmetric on centreline (Table 5.7), 1.064 x jib area"),
+        jd = _Sail("headsail", "jib downwind", dataclasses.replace(
+                   c, label="jib downwind: asymmetric on centreline (Table 5.7), 1.064 x jib "
+                   "area"),
                    28.0, 1.064 * jib.area_m2, 0.0, jib.ceh_m, x_tack + jib.x_ce_from_tack_m,
                    MODE_REEF, ones, zeros)
         sets.append(_Set("jib downwind", "downwind", [main_sail(f_m), jd, *extras(True)],
@@ -495,6 +509,7 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
     used = [s for s in SLOTS if any(sl.slot == s for st in sets for sl in st.sails)]
     n, ns, ng = len(sets), len(used), AWA_GRID_DEG.size
     tab = np.zeros((n, ns, ng, 5))
+    dtab = np.zeros((n, ns, ng, 5))  # slopes per degree (C1 tables, forces.interp)
     tab[..., 1] = 1.0  # drag of empty slots (area 0): keeps the CE weights positive
     tab[..., 2] = 1.0
     arr = {k: np.zeros((n, ns)) for k in ("kp", "area", "zd", "zce", "x", "c", "jm", "sm")}
@@ -503,11 +518,15 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
         for sl in st.sails:
             b = used.index(sl.slot)
             c = sl.coeffs
-            tab[a, b, :, 0] = c.cl
-            tab[a, b, :, 1] = c.cd0
+            tab[a, b, :, 0], dtab[a, b, :, 0] = c.cl, c.dcl
+            tab[a, b, :, 1], dtab[a, b, :, 1] = c.cd0, c.dcd0
+            # blanketing: the doc's formulas sampled at the nodes (their kinks rounded
+            # within one degree by central-difference slopes)
             tab[a, b, :, 2] = sl.bk_base
+            dtab[a, b, :, 2] = interp.slopes_central(AWA_GRID_DEG, sl.bk_base)
             tab[a, b, :, 3] = sl.bk_shape
-            tab[a, b, :, 4] = _taper_body(c.cl, sl.first_beta)
+            dtab[a, b, :, 3] = interp.slopes_central(AWA_GRID_DEG, sl.bk_shape)
+            tab[a, b, :, 4], dtab[a, b, :, 4] = _taper_body(c.cl, c.dcl, sl.first_beta)
             for key, val in (("kp", c.kp), ("area", sl.area_m2), ("zd", sl.z_datum_m),
                              ("zce", sl.zce_m), ("x", sl.x_ce_m), ("c", sl.c_const),
                              ("jm", float(sl.jib)), ("sm", float(sl.spin))):
@@ -523,7 +542,9 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
         sail_sets=tuple(s.name for s in sets), set_kind=tuple(s.kind for s in sets),
         reef_min=f([s.reef_min for s in sets]), warnings=tuple(warnings), slots=tuple(used),
         twa_min_rad=f([math.radians(60.0) if s.kind == "downwind" else 0.0 for s in sets]),
-        tab=tab, kp=arr["kp"], area_full=area, z_datum=arr["zd"], zce_full=arr["zce"],
+        tab=tab, tabc=np.ascontiguousarray(np.moveaxis(interp.hermite_coefficients(
+            AWA_GRID_DEG, np.moveaxis(tab, 2, 0), np.moveaxis(dtab, 2, 0)), 0, 2)),
+        kp=arr["kp"], area_full=area, z_datum=arr["zd"], zce_full=arr["zce"],
         x_ce=arr["x"], mode=mode, c_const=arr["c"], jib_mask=arr["jm"], spin_mask=arr["sm"],
         is_jib_set=f([s.kind == "jib" for s in sets]),
         lpg_full=f([s.lpg[0] for s in sets]), lpg_knee=f([s.lpg[1] for s in sets]),
@@ -534,7 +555,7 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
         spi_const=f([s.spi_const for s in sets]),
         any_spinnaker=bool(arr["sm"].any()), p_m=p, bas_m=bas, i_m=i_m, ig_m=ig, j_m=j,
         hbi_m=hbi, roach=roach, fractionality=frac, a_fore_m2=a_fore, x_mast_m=x_mast,
-        kheff_tab=kheff_table(), windage=windage, info=info)
+        kheff_tab=kheff_table(), kheff_c=kheff_coefficients(), windage=windage, info=info)
     from yachtsim.forces.aero.fast import fast_tables
 
     object.__setattr__(model, "fast", fast_tables(model))

@@ -100,6 +100,11 @@ class Hull:
                           "heavy = solid", "",
                           "standard", choices=("standard", "light", "heavy", "carbon", "cored",
                                                "solid"))
+    rr_method: str = param("canoe-body residuary resistance route: orc (the ORC RR surfaces, "
+                           "ORC 6.3.1), dsyhs2008 (Keuning & Katgert 2008) or dsyhs1998 "
+                           "(Keuning & Sonnenberg 1998); the CLI's --rr-method overrides it "
+                           "(docs/hydro.md compares the routes with the Sysser 01 tank)", "",
+                           "orc", choices=("orc", "dsyhs2008", "dsyhs1998"))
     forward_accommodation: bool = param("forward accommodation (ORC 6.8 gyradius item 5)", "",
                                         False)
     cruiser_racer: bool = param("cruiser/racer division, IMS appendix 1 (ORC 6.8 item 7)", "",

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
+from yachtsim.forces.interp import pchip
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "dsyhs"
 
@@ -105,30 +106,32 @@ def validity_report(h: DsyhsHull) -> list[str]:
 
 
 def rr_ratio_2008(fn: np.ndarray, h: DsyhsHull) -> np.ndarray:
-    """Keuning & Katgert 2008: Rr / (Vc rho g) at Fn on LWL. Coefficients linear in Fn,
-    zero at Fn 0, held at the Fn 0.75 values above."""
+    """Keuning & Katgert 2008: Rr / (Vc rho g) at Fn on LWL: the regression at its Fn
+    nodes, joined by PCHIP (C1, ``forces.interp``), zero at Fn 0, held above Fn 0.75."""
     fnt, a = table_2008()
-    x = np.clip(fn, 0.0, fnt[-1])
-    c = [np.interp(x, fnt, a[:, k]) for k in range(8)]
+    c = a.T
     r = h.ratios()
     lcb, lcf = r["LCBfpp/LWL"], h.lcb_fpp_m / h.lcf_fpp_m
     slender = h.volume_m3 ** (1 / 3) / h.lwl_m
-    return c[0] + (c[1] * lcb + c[2] * h.cp + c[3] * h.volume_m3 ** (2 / 3) / h.awp_m2
-                   + c[4] * h.bwl_m / h.lwl_m + c[5] * lcf + c[6] * h.bwl_m / h.tc_m
-                   + c[7] * h.cm) * slender
+    nodes = c[0] + (c[1] * lcb + c[2] * h.cp + c[3] * h.volume_m3 ** (2 / 3) / h.awp_m2
+                    + c[4] * h.bwl_m / h.lwl_m + c[5] * lcf + c[6] * h.bwl_m / h.tc_m
+                    + c[7] * h.cm) * slender
+    return pchip(fnt, nodes, "hold")(np.asarray(fn, float))
 
 
 def rr_ratio_1998(fn: np.ndarray, h: DsyhsHull) -> np.ndarray:
-    """Keuning & Sonnenberg 1998: Rr / (Vc rho g) at Fn on LWL (held above Fn 0.60)."""
+    """Keuning & Sonnenberg 1998: Rr / (Vc rho g) at Fn on LWL: the regression at its Fn
+    nodes joined by PCHIP (C1), held above Fn 0.60."""
     fnt, a = table_1998()
-    x = np.clip(fn, 0.0, fnt[-1])
-    c = [np.interp(x, fnt, a[:, k]) for k in range(9)]
+    c = a.T
     lcb = h.lcb_fpp_m / h.lwl_m
     slender = h.volume_m3 ** (1 / 3) / h.lwl_m
     v23 = h.volume_m3 ** (2 / 3)
-    return c[0] + ((c[1] * lcb + c[2] * h.cp + c[3] * v23 / h.awp_m2 + c[4] * h.bwl_m / h.lwl_m)
-                   + (c[5] * v23 / h.wetted_area_m2 + c[6] * h.lcb_fpp_m / h.lcf_fpp_m
-                      + c[7] * lcb**2 + c[8] * h.cp**2)) * slender
+    nodes = c[0] + ((c[1] * lcb + c[2] * h.cp + c[3] * v23 / h.awp_m2
+                     + c[4] * h.bwl_m / h.lwl_m)
+                    + (c[5] * v23 / h.wetted_area_m2 + c[6] * h.lcb_fpp_m / h.lcf_fpp_m
+                       + c[7] * lcb**2 + c[8] * h.cp**2)) * slender
+    return pchip(fnt, nodes, "hold")(np.asarray(fn, float))
 
 
 def ittc57_cf(re: np.ndarray) -> np.ndarray:
@@ -153,17 +156,16 @@ def heel_rr_delta20(fn: np.ndarray, h: DsyhsHull, rho: float = RHO_WATER, g: flo
                     ) -> np.ndarray:
     """Keuning & Sonnenberg 1998: change of residuary resistance at 20 deg heel (N), Fn on LWL.
 
-    Coefficients interpolated linearly in Fn over 0.25-0.55, tapered to 0 at Fn 0.20 and held
-    above 0.55."""
+    The regression at its Fn nodes 0.25-0.55, 0 at Fn 0.20 and below, joined by PCHIP (C1)
+    and held above 0.55."""
     fnt, u = table_heel_rr()  # fnt[0] = 0 row of zeros
     fn_nodes = np.concatenate([[0.0, 0.20], fnt[1:]])
     u_nodes = np.vstack([np.zeros((2, 6)), u[1:]])
-    x = np.clip(fn, 0.0, fn_nodes[-1])
     lcb = (0.5 - h.lcb_fpp_m / h.lwl_m) * 100.0
     bt = h.bwl_m / h.tc_m
     terms = np.array([1.0, h.lwl_m / h.bwl_m, bt, bt * bt, lcb, lcb * lcb])
-    coef = np.stack([np.interp(x, fn_nodes, u_nodes[:, k]) for k in range(6)], axis=-1)
-    return 1e-3 * (coef @ terms) * h.volume_m3 * rho * g
+    nodes = 1e-3 * (u_nodes @ terms) * h.volume_m3 * rho * g
+    return pchip(fn_nodes, nodes, "hold")(np.asarray(fn, float))
 
 
 def heel_rr_scale(heel_rad: np.ndarray) -> np.ndarray:

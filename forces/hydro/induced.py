@@ -18,8 +18,9 @@ Items the doc does not give numerically, and the substitutes used (stated in doc
 * hull yaw at zero leeway from heeled asymmetry: ``(0.405 BWL/Tc phi)^2`` deg, phi in rad
   (Keuning & Verwerft 2009, as coded in ydeos sideforce.py);
 * the heel multiplier of figure 6.9 (curve not tabulated): 1.20 upright, 1.10 at 10 deg,
-  1.00 from 20 deg (shape assumed), faded out between drive/side-force 0.2 and 0.4;
-* ``fact_Fn`` of eq. 6.41 (not defined in the doc): ``clip((Fn - 0.25) / 0.15, 0, 1)``;
+  1.00 from 20 deg (shape assumed; PCHIP between, C1), faded out between drive/side-force
+  0.2 and 0.4;
+* ``fact_Fn`` of eq. 6.41 (not defined in the doc): a smoothstep from Fn 0.25 to 0.40;
 * TWS in eqs. 6.42-6.44 in knots (as the doc's wind tables).
 """
 
@@ -28,11 +29,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.constants import KNOT
 
 ASYM_HEEL_MAX = math.radians(35.0)
 HEEL_MULT_DEG = np.array([0.0, 10.0, 20.0, 90.0])
 HEEL_MULT = np.array([1.20, 1.10, 1.00, 1.00])
+# the multiplier as a C1 curve of heel (PCHIP through the points mirrored about 0 deg, so it
+# is even in heel with zero slope upright; flat from 20 deg): built once, forces.interp
+HEEL_MULT_CURVE = interp.pchip(np.concatenate([-HEEL_MULT_DEG[:0:-1], HEEL_MULT_DEG]),
+                               np.concatenate([HEEL_MULT[:0:-1], HEEL_MULT]), "hold")
 
 
 def lift_slope(aspect_ratio: float, sweep_rad: float = 0.0) -> float:
@@ -57,10 +63,10 @@ def hull_asymmetry_yaw_rad(heel_rad: np.ndarray, bwl_over_tc: float) -> np.ndarr
 
 def heel_multiplier(heel_rad: np.ndarray, drive_over_side: np.ndarray) -> np.ndarray:
     """ORC figure 6.9 multiplier of induced drag, fully active for drive/side <= 0.2 and
-    fading (smoothstep) to 1 at 0.4 (the curve itself is an assumption, see module doc)."""
-    m = np.interp(np.degrees(np.abs(heel_rad)), HEEL_MULT_DEG, HEEL_MULT)
-    s = np.clip((drive_over_side - 0.2) / 0.2, 0.0, 1.0)
-    fade = 1.0 - s * s * (3.0 - 2.0 * s)
+    fading (smoothstep) to 1 at 0.4 (the curve itself is an assumption, see module doc):
+    C1 in heel (:data:`HEEL_MULT_CURVE`), so no equilibrium heel sticks at 10 or 20 deg."""
+    m = HEEL_MULT_CURVE(np.degrees(np.abs(heel_rad)))
+    fade = 1.0 - interp.smoothstep((drive_over_side - 0.2) / 0.2)
     return 1.0 + (m - 1.0) * fade
 
 
@@ -80,7 +86,7 @@ def keel_root_factor(tws_ms: np.ndarray, fn: np.ndarray, z_root_m: float, lsm1_m
     (credit halved), 0 twin daggerboards (no reduction).
     """
     tws_kn = np.asarray(tws_ms) / KNOT
-    fact = np.clip((fn - 0.25) / 0.15, 0.0, 1.0)
+    fact = interp.smoothstep((fn - 0.25) / 0.15)  # C1 ramp (the doc defines none)
     h_dyn = -0.087641 * lsm1_m * fact * np.exp(-0.417 * lvr)  # 6.41
     h_w = 0.25 * tws_kn * np.sqrt(2.0 * wave_energy_ew(tws_kn) / (rho * g))  # 6.42
     scale = 0.15 * lsm1_m

@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg, hull_parameters
 from yachtsim.forces.boat.model import Boat, Foil
 from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
@@ -28,6 +29,15 @@ COMPONENTS = ("viscous_canoe", "viscous_keel", "viscous_bulb", "viscous_rudder",
               "viscous_centreboard", "viscous_dss", "viscous_lift", "trim_tab", "propeller",
               "residuary_canoe", "residuary_heel", "residuary_appendages", "induced_hull",
               "induced_appendages", "transom", "rail_under", "waves")
+
+SEA_STATES = ("orc", "flat")
+"""Sea states: "orc" = the ORC VPP's added resistance in waves (ORC 6.8, the wave energy of
+its TWS baselines); "flat" = flat water (that component off, everything else unchanged)."""
+
+RR_METHODS = ("orc", "dsyhs2008", "dsyhs1998")
+
+# channels of HydroModel.fn_curves (one C1 evaluation gives all of them)
+FN_CHANNELS = ("rr_up", "rr_down", "rr_app", "drr20", "transom_imm", "length_composite")
 
 # element groups of the appendage strips (ORC view)
 G_KEEL, G_BULB, G_RUDDER, G_BOARD = 0, 1, 2, 3
@@ -130,6 +140,10 @@ class HydroModel:
     notes: tuple[str, ...] = ()
     validity: tuple[str, ...] = ()
     extras: dict = field(default_factory=dict)
+    sea: str = "orc"  # "orc": ORC added resistance in waves (6.8); "flat": flat water
+    fn_curves: interp.Cubic | None = None  # C1 curves of Fn on LSM1, channels FN_CHANNELS
+    wsa_heel: interp.Cubic | None = None  # C1 heeled wetted-area factor vs |heel|
+    raw_energy: interp.Cubic | None = None  # C1 f(Vt) of eq. 6.62 vs TWS (kn)
 
     @property
     def rm4_m(self) -> float:
@@ -235,13 +249,17 @@ def _immersed_fraction(root_depth: np.ndarray, lat: np.ndarray, incl: np.ndarray
     return np.clip(1.0 - out, 0.0, 1.0)
 
 
-def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
+def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = False,
                 board_down: bool = True, water_ballast: bool = False,
-                rho: float = RHO_WATER, nu: float = NU_WATER) -> HydroModel:
+                rho: float = RHO_WATER, nu: float = NU_WATER, sea: str = "orc") -> HydroModel:
     """Precompute the hydrodynamic model of ``boat`` (ORC chapter 6 and section 4.4).
 
     ``rr_method``: "orc" (the ORC RR surfaces, 6.3.1), "dsyhs2008" (Keuning & Katgert 2008) or
-    "dsyhs1998" (Keuning & Sonnenberg 1998) for the canoe-body residuary resistance.
+    "dsyhs1998" (Keuning & Sonnenberg 1998) for the canoe-body residuary resistance; None:
+    the boat file's ``hull.rr_method`` (default "orc").
+    ``sea``: "orc" (the ORC added resistance in waves, 6.8) or "flat" (flat water: that
+    component is zero; nothing else changes). The sea state is a property of the
+    environment, not of the boat: every command passes it here, once.
     ``keel_canted``: canting keel at its maximum cant (ORC 3.4.1 second run).
     ``board_down``: centreboard / daggerboard / bilge boards down (ORC 3.4.2-3.4.3: the VPP
     runs with the board up and down and keeps the faster); False ignores the board.
@@ -252,8 +270,12 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
         import dataclasses
 
         boat = dataclasses.replace(boat, centreboard=None)
-    if rr_method not in ("orc", "dsyhs2008", "dsyhs1998"):
+    if rr_method is None:
+        rr_method = getattr(boat.hull, "rr_method", "orc")
+    if rr_method not in RR_METHODS:
         raise UserError(f"rr_method = {rr_method!r}: use orc, dsyhs2008 or dsyhs1998")
+    if sea not in SEA_STATES:
+        raise UserError(f"sea = {sea!r}: use flat (flat water) or orc (ORC waves, 6.8)")
     hp = hull_parameters(boat)
     notes: list[str] = list(hp.notes)
     wb = boat.stability.water_ballast_kg if water_ballast else 0.0
@@ -413,7 +435,8 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
         notes.append(f"canoe-body RR from {rr_method} (DSYHS; no material length factor)")
     fn_b, keel_line, bulb_line = residuary.appendage_baseline()
     kk, kb = residuary.appendage_rr_weights(rr_elements, lsm1, rho, g)
-    rr_app = (kk * np.interp(fn1, fn_b, keel_line) + kb * np.interp(fn1, fn_b, bulb_line))
+    base = interp.pchip(fn_b, np.stack([keel_line, bulb_line], axis=1), "hold")(fn1)
+    rr_app = kk * base[:, 0] + kb * base[:, 1]
     drr20 = dsyhs.heel_rr_delta20(v_grid / math.sqrt(g * hp.lwl_m), dh, rho, g)
 
     # ---------------- transom ----------------------------------------------------------
@@ -467,7 +490,13 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
     stab = build_stability(boat, hp, keel_canted, water_ballast_kg=wb)
     notes += list(stab.notes)
 
+    chans = np.stack([rr_up, rr_down, rr_app, drr20, imm, L], axis=1)
+    fn_curves = interp.hermite(fn1, chans, interp.slopes_central(fn1, chans), "linear")
+    energy_row = waves.wave_energy_row(l_raw / waves.FT)
     model_kw = dict(
+        sea=sea, fn_curves=fn_curves, raw_energy=waves.wave_energy_curve(energy_row),
+        wsa_heel=interp.pchip(np.concatenate([-wsa_heel_rad[:0:-1], wsa_heel_rad]),
+                              np.concatenate([wsa_fac[:0:-1], wsa_fac]), "hold"),
         name=boat.name, hp=hp, stability=stab, rr_method=rr_method, rho=rho, nu=nu,
         lsm1_m=lsm1, wsa_m2=hp.wetted_area_m2, wsa_heel_rad=wsa_heel_rad,
         wsa_heel_factor=wsa_fac, fn_grid=fn1, rr_up_n=rr_up, rr_down_n=rr_down,
@@ -486,7 +515,7 @@ def build_hydro(boat: Boat, rr_method: str = "orc", keel_canted: bool = False,
         bwl_over_tc=hp.bwl_m / hp.tc_m, hull_asym=hull_asym, te_hull_m=hp.t_eff_m,
         te_app_m=te_app, z_keel_root_m=hp.tc_m, trough_weight=trough, use_funsteady=canting,
         lvr=hp.lvr, raw_length_m=l_raw, raw_shape=raw_shape,
-        raw_energy_row=waves.wave_energy_row(l_raw / waves.FT), gyr=gyr, kyy_m=kyy,
+        raw_energy_row=energy_row, gyr=gyr, kyy_m=kyy,
     )
     body = _build_body(boat, hp, model_kw, keel_span, cant)
     model_kw.update(body)
@@ -660,7 +689,7 @@ def _build_body(boat: Boat, hp: HullParameters, kw: dict, keel_span: float, cant
     v = fn * math.sqrt(G * kw["lsm1_m"])
     heel = np.radians(HEEL_GRID_DEG)
     V, H = np.meshgrid(v, heel, indexing="ij")
-    area = kw["wsa_m2"] * np.interp(H, kw["wsa_heel_rad"], kw["wsa_heel_factor"])
+    area = kw["wsa_m2"] * kw["wsa_heel"](H)
     rv = viscous.canoe_viscous(V, area, kw["lsm1_m"], rho, kw["nu"])
     rr = (kw["rr_down_n"][:, None] + kw["rr_app_n"][:, None]
           + kw["drr20_n"][:, None] * dsyhs.heel_rr_scale(H))
@@ -720,18 +749,16 @@ def resistance_orc(model: HydroModel, speed_ms, heel_rad, side_force_N, tws_ms,
     qs = np.maximum(q, 1e-3)
     sq = math.sqrt(G * m.lsm1_m)
     fn1 = v / sq
-    fng = m.fn_grid
     upwind = twa < 0.5 * np.pi
     # canoe body viscous at the heeled wetted area (6.2, 6.4)
-    wsa = heel_drag.heeled_wetted_area(m.wsa_m2, m.wsa_heel_rad, m.wsa_heel_factor, phi)
+    wsa = m.wsa_m2 * m.wsa_heel(phi)
     rv_canoe = viscous.canoe_viscous(v, wsa, m.lsm1_m, rho, m.nu)
-    # residuary
-    rr_up = np.interp(fn1, fng, m.rr_up_n)
-    rr_dn = np.interp(fn1, fng, m.rr_down_n)
+    # residuary: every per-boat curve of Fn in one C1 evaluation (FN_CHANNELS)
+    fc = m.fn_curves(fn1)
+    rr_up, rr_dn, rr_app = fc[..., 0], fc[..., 1], fc[..., 2]
     rr_canoe = np.where(upwind, rr_up, rr_dn)
-    rr_heel = heel_drag.heeled_residuary_delta(np.interp(fn1, fng, m.drr20_n), phi)
-    rr_app = np.interp(fn1, fng, m.rr_app_n)
-    L = np.interp(fn1, fng, m.length_composite_m)
+    rr_heel = heel_drag.heeled_residuary_delta(fc[..., 3], phi)
+    L = fc[..., 5]
     # induced: lift lines (6.5)
     tcla = fs / qs
     a_h = m.slope_hull_m2
@@ -794,15 +821,18 @@ def resistance_orc(model: HydroModel, speed_ms, heel_rad, side_force_N, tws_ms,
     comp["induced_hull"] = di_h * mult
     comp["induced_appendages"] = di_a * mult
     if m.transom_beam_m > 0:
-        imm = np.interp(fn1, fng, m.transom_imm_m)
+        imm = fc[..., 4]
         comp["transom"] = transom.transom_drag(q, imm, m.transom_beam_m, m.hp.ams1_m2, rv_canoe)
     else:
         comp["transom"] = 0.0 * v
     from yachtsim.forces.hydro.rail_under import rail_under_drag
 
     comp["rail_under"] = rail_under_drag(rr_dn, phi)
-    comp["waves"] = waves.added_resistance_waves(v, tws, twa, m.raw_length_m, m.raw_shape,
-                                                 energy_row=m.raw_energy_row)
+    if m.sea == "flat":
+        comp["waves"] = 0.0 * v
+    else:
+        comp["waves"] = waves.added_resistance_waves(v, tws, twa, m.raw_length_m, m.raw_shape,
+                                                     energy=m.raw_energy)
     shape = v.shape
     for c in COMPONENTS:
         x = comp[c]

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from yachtsim.forces import interp
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 
@@ -86,75 +87,88 @@ def load_rr_surfaces(path: str | None = None) -> RRSurfaces:
     return RRSurfaces(fn=np.array(fns), lvr=np.array(lvrs), btr=np.array(btr), values=values)
 
 
-def _bilinear_weights(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index and weight for linear interpolation on ``grid``, clamped to its ends."""
-    xc = np.clip(x, grid[0], grid[-1])
-    i = np.clip(np.searchsorted(grid, xc) - 1, 0, len(grid) - 2)
-    w = (xc - grid[i]) / (grid[i + 1] - grid[i])
-    return i, w
+@functools.cache
+def _btr_slopes(path: str | None = None) -> np.ndarray:
+    """PCHIP slopes of the surfaces along BTR, (24, 41, 41) like ``values`` (built once)."""
+    surf = load_rr_surfaces(path)
+    return np.moveaxis(interp.pchip_slopes(surf.btr, np.moveaxis(surf.values, 2, 0)), 0, 2)
 
 
-def surface_blocks(surf: RRSurfaces, lvr: np.ndarray, btr: np.ndarray) -> np.ndarray:
-    """Bilinear value of every Fn block at (lvr, btr), clamped to the surface (ORC 6.3.1):
-    returns (..., 24)."""
-    lvr = np.asarray(lvr, float)
-    btr = np.asarray(btr, float)
-    i, wi = _bilinear_weights(surf.lvr, lvr)
-    j, wj = _bilinear_weights(surf.btr, btr)
+def _along(knots: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Interval index, position t in [0, 1] and interval length of ``x`` (clamped: ORC
+    6.3.1, outside the surface the closest point is used)."""
+    i, t = interp.locate(knots, x)
+    return i, t, knots[i + 1] - knots[i]
+
+
+def surface_blocks(surf: RRSurfaces, lvr: np.ndarray, btr: np.ndarray,
+                   path: str | None = None) -> np.ndarray:
+    """Every Fn block at (lvr, btr), (..., 24): PCHIP along BTR, then along LVR (a C1
+    tensor-product interpolation; both clamped to the surface, ORC 6.3.1)."""
+    lvr, btr = np.broadcast_arrays(np.asarray(lvr, float), np.asarray(btr, float))
+    shape = lvr.shape
+    lv, bt = lvr.ravel(), btr.ravel()
     v = surf.values
-    a = v[:, i, j] * (1 - wj) + v[:, i, j + 1] * wj
-    b = v[:, i + 1, j] * (1 - wj) + v[:, i + 1, j + 1] * wj
-    out = a * (1 - wi) + b * wi  # (24, ...)
-    return np.moveaxis(out, 0, -1)
+    d = _btr_slopes(path) if surf is load_rr_surfaces(path) else np.moveaxis(
+        interp.pchip_slopes(surf.btr, np.moveaxis(v, 2, 0)), 0, 2)
+    j, t, h = _along(surf.btr, bt)
+    vb = interp.hermite_eval(v[:, :, j], v[:, :, j + 1], d[:, :, j] * h, d[:, :, j + 1] * h, t)
+    # vb (24, 41, n): along LVR for each query's own column
+    dl = interp.pchip_slopes(surf.lvr, np.moveaxis(vb, 1, 0))  # (41, 24, n)
+    i, s, hl = _along(surf.lvr, lv)
+    k = np.arange(lv.size)
+    out = interp.hermite_eval(vb[:, i, k], vb[:, i + 1, k], dl[i, :, k].T * hl,
+                              dl[i + 1, :, k].T * hl, s)  # (24, n)
+    return out.T.reshape(shape + (surf.fn.size,))
 
 
 def rr_surface_value(fn: np.ndarray, lvr: np.ndarray, btr: np.ndarray,
                      surf: RRSurfaces | None = None) -> np.ndarray:
-    """RR per unit displacement (the CSV value) at (Fn, LVR, BTR).
+    """RR per unit displacement (the CSV value) at (Fn, LVR, BTR), C1 in all three.
 
-    Between Fn nodes: monotone cubic (PCHIP) through the 24 blocks plus (Fn 0, 0) (below
-    Fn 0.125 the value goes to 0 at Fn 0, shared/data/orc README). Above Fn 0.7: linear
-    extrapolation with the slope of the last interval (ORC: "extrapolated"). LVR and BTR
-    outside the surface are clamped to the nearest point (ORC 6.3.1).
+    LVR and BTR: :func:`surface_blocks` (PCHIP, clamped to the surface, ORC 6.3.1). Between
+    Fn nodes: PCHIP through the 24 blocks plus (Fn 0, 0) (below Fn 0.125 the value goes to 0
+    at Fn 0, shared/data/orc README). Above Fn 0.7: continued along the end tangent (ORC:
+    "extrapolated"). The values at the table's own nodes are the CSV cells.
     """
-    from scipy.interpolate import PchipInterpolator
-
     surf = surf or load_rr_surfaces()
     fn, lvr, btr = np.broadcast_arrays(np.asarray(fn, float), np.asarray(lvr, float),
                                        np.asarray(btr, float))
     shape = fn.shape
-    fn, lvr, btr = fn.ravel(), lvr.ravel(), btr.ravel()
-    blocks = surface_blocks(surf, lvr, btr)  # (n, 24)
+    fn = fn.ravel()
+    blocks = surface_blocks(surf, lvr.ravel(), btr.ravel())  # (n, 24)
     nodes = np.concatenate([[0.0], surf.fn])
-    vals = np.concatenate([np.zeros((len(fn), 1)), blocks], axis=1)  # (n, 25)
-    out = np.empty(len(fn))
-    # group points with identical (lvr, btr) rows is not needed: evaluate each row's pchip
-    # at its own Fn via a per-row interpolator on the unique rows
-    uniq, inv = np.unique(vals, axis=0, return_inverse=True)
-    inv = inv.ravel()
-    interp = PchipInterpolator(nodes, uniq.T, axis=0, extrapolate=False)
-    fn_in = np.clip(fn, 0.0, nodes[-1])
-    allv = interp(fn_in)  # (n, n_uniq)
-    out = allv[np.arange(len(fn)), inv]
-    hi = fn > nodes[-1]
-    if np.any(hi):
-        slope = (uniq[:, -1] - uniq[:, -2]) / (nodes[-1] - nodes[-2])
-        out[hi] = uniq[inv[hi], -1] + slope[inv[hi]] * (fn[hi] - nodes[-1])
+    vals = np.concatenate([np.zeros((fn.size, 1)), blocks], axis=1).T  # (25, n)
+    d = interp.pchip_slopes(nodes, vals)  # (25, n)
+    i, t, h = _along(nodes, fn)
+    k = np.arange(fn.size)
+    out = interp.hermite_eval(vals[i, k], vals[i + 1, k], d[i, k] * h, d[i + 1, k] * h, t)
+    out = out + d[-1] * np.maximum(fn - nodes[-1], 0.0)
     out = np.where(fn <= 0.0, 0.0, out)
     return out.reshape(shape)
 
 
 def composite_weights(fn: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """ORC Table 6.1 fractions (RRLSM1, RRLSM4, RRLSM6) at Froude number ``fn`` (linear in
-    between; held constant below 0.125 and above 0.7). The table's Fn is taken on LSM1."""
+    """ORC Table 6.1 fractions (RRLSM1, RRLSM4, RRLSM6) at Froude number ``fn``, linear in
+    between as the doc's four phases (held below 0.125 and above 0.7). Reported only: the
+    composite length itself is the C1 curve of :func:`composite_length`."""
     return (np.interp(fn, TABLE_6_1_FN, TABLE_6_1_W1), np.interp(fn, TABLE_6_1_FN, TABLE_6_1_W4),
             np.interp(fn, TABLE_6_1_FN, TABLE_6_1_W6))
 
 
+def composite_length_curve(lsm1: float, lsm4: float, lsm6: float) -> interp.Cubic:
+    """Composite length L (ORC 6.3.1, Table 6.1) as a C1 curve of Fn on LSM1: the lengths of
+    the table's columns (its mixtures at Fn 0.125 ... 0.7), joined by PCHIP instead of the
+    doc's straight lines, so that the RR curve has no slope break at the phase boundaries
+    (a deviation from the doc's "linearly interpolated", docs/hydro.md). Held outside."""
+    nodes = TABLE_6_1_W1 * lsm1 + TABLE_6_1_W4 * lsm4 + TABLE_6_1_W6 * lsm6
+    return interp.pchip(TABLE_6_1_FN, nodes, "hold")
+
+
 def composite_length(fn1: np.ndarray, lsm1: float, lsm4: float, lsm6: float) -> np.ndarray:
-    """Composite length L of ORC 6.3.1 (Table 6.1) at Fn on LSM1."""
-    w1, w4, w6 = composite_weights(fn1)
-    return w1 * lsm1 + w4 * lsm4 + w6 * lsm6
+    """Composite length L of ORC 6.3.1 (Table 6.1) at Fn on LSM1 (C1, see
+    :func:`composite_length_curve`)."""
+    return composite_length_curve(lsm1, lsm4, lsm6)(fn1)
 
 
 @functools.cache

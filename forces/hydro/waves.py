@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from yachtsim.forces import interp
 from yachtsim.forces.constants import KNOT
 
 FT = 0.3048
@@ -43,16 +44,19 @@ def wave_energy_row(length_ft: float) -> np.ndarray:
                      for k in range(RAW_ENERGY.shape[1])])
 
 
-def wave_energy_f(tws_kn: np.ndarray, length_ft: float,
-                  row: np.ndarray | None = None) -> np.ndarray:
-    """f(Vt): the 2020 baselines interpolated in length (clamped to 25-75 ft) and in TWS
-    (0 at 0 kn; above 20 kn continued with the slope of the 18-20 kn segment)."""
-    if row is None:
-        row = wave_energy_row(length_ft)
-    t = np.maximum(tws_kn, 0.0)
-    slope = (row[-1] - row[-2]) / (RAW_TWS_KN[-1] - RAW_TWS_KN[-2])
-    return np.where(t > RAW_TWS_KN[-1], row[-1] + slope * (t - RAW_TWS_KN[-1]),
-                    np.interp(t, RAW_TWS_KN, row))
+def wave_energy_curve(row: np.ndarray) -> interp.Cubic:
+    """f(Vt) of one boat length as a C1 curve of TWS in knots: PCHIP through the baseline
+    row (0 at 0 kn), continued along its end tangent above 20 kn (built once per boat)."""
+    return interp.pchip(RAW_TWS_KN, np.asarray(row, dtype=float), ("hold", "linear"))
+
+
+def wave_energy_f(tws_kn: np.ndarray, length_ft: float, row: np.ndarray | None = None,
+                  energy: interp.Cubic | None = None) -> np.ndarray:
+    """f(Vt): the 2020 baselines interpolated in length (clamped to 25-75 ft) and, C1, in
+    TWS (:func:`wave_energy_curve`; 0 at 0 kn)."""
+    if energy is None:
+        energy = wave_energy_curve(wave_energy_row(length_ft) if row is None else row)
+    return energy(np.maximum(tws_kn, 0.0))
 
 
 def raw_shape_terms(length_m: float, bwl_m: float, tc_m: float, gyr: float) -> float:
@@ -67,14 +71,14 @@ def raw_shape_terms(length_m: float, bwl_m: float, tc_m: float, gyr: float) -> f
 
 def added_resistance_waves(speed_ms: np.ndarray, tws_ms: np.ndarray, twa_rad: np.ndarray,
                            length_m: float, shape_terms: float, g: float = 9.80665,
-                           fs: float = 0.64, energy_row: np.ndarray | None = None
-                           ) -> np.ndarray:
+                           fs: float = 0.64, energy_row: np.ndarray | None = None,
+                           energy: interp.Cubic | None = None) -> np.ndarray:
     """ORC eq. 6.62 (N): ``fs 2 rho g L f(Vt) 0.55 f(beta_T) f(L30) [0.00146 + f(Fn) + ...]``,
     clipped at 0."""
     lft = length_m / FT
     fn = np.abs(speed_ms) / math.sqrt(g * length_m)
     f_fn = 0.00191 * (fn - 0.325)  # 6.64
-    f_vt = wave_energy_f(np.asarray(tws_ms) / KNOT, lft, energy_row)
+    f_vt = wave_energy_f(np.asarray(tws_ms) / KNOT, lft, energy_row, energy)
     f_beta = np.maximum(np.cos(twa_rad) / math.cos(math.radians(40.0)), 0.0)  # 6.69
     f_l30 = 0.5059 * math.log10(lft / 30.0) + 1.0  # 6.68
     bracket = np.maximum(shape_terms + f_fn, 0.0)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from yachtsim.cli.common import add_rr_option, add_sea_option
 from yachtsim.cli.shipped import boat_arg
 
 
@@ -19,6 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mode", choices=("orc", "balanced"), default="orc",
                    help="orc (default, as ORC certificates): drive = drag and heeling = righting "
                    "moment (ORC 3.1); balanced: also sway and yaw (solves leeway and rudder)")
+    add_sea_option(p)
+    add_rr_option(p)
     p.add_argument("-o", "--output", metavar="FILE.txt", help="write the certificate to a file")
     p.add_argument("--json", action="store_true",
                    help="print {polar, handicap} as one JSON object")
@@ -41,7 +44,8 @@ def run(args: argparse.Namespace) -> int:
     check_distinct_outputs({"-o": args.output}, [args.boat])
     if args.output:
         check_output_path(args.output, args.force)
-    p = solve_polar(load_boat(args.boat), mode=args.mode)
+    p = solve_polar(load_boat(args.boat), mode=args.mode, sea=args.sea or "orc",
+                    rr_method=args.rr_method)
     h = compute_handicaps(p)
     text = certificate_text(p, h)
     if args.output:

@@ -63,6 +63,22 @@ def warn_if_radians(values: list[float], option: str) -> None:
             f"looks like radians; {option} is in degrees (e.g. 45 for 0.785 rad)"), stacklevel=2)
 
 
+def add_sea_option(p: Any) -> None:
+    """``--sea flat|orc``: the sea state of every command that solves the force model (it
+    reaches the model through ``build_hydro(sea=...)`` only)."""
+    p.add_argument("--sea", choices=("flat", "orc"), default=None,
+                   help="sea state: orc (the ORC VPP's added resistance in waves, default) or "
+                   "flat (flat water: that component off)")
+
+
+def add_rr_option(p: Any, *aliases: str) -> None:
+    """``--rr-method orc|dsyhs2008|dsyhs1998`` (default: the boat file's hull.rr_method)."""
+    p.add_argument("--rr-method", *aliases, dest="rr_method", default=None,
+                   choices=("orc", "dsyhs2008", "dsyhs1998"),
+                   help="canoe-body residuary resistance: orc (ORC RR surfaces), dsyhs2008, "
+                   "dsyhs1998 (default: the boat file's hull.rr_method, else orc)")
+
+
 def print_json(obj: Any) -> None:
     json.dump(json_clean(obj), sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write("\n")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from yachtsim.cli.common import add_rr_option, add_sea_option
 from yachtsim.cli.shipped import boat_arg
 
 
@@ -36,8 +37,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sail", default=None,
                    help="sail set name or a sail name in it (default: main+headsail upwind of "
                    "90 deg TWA, else the first spinnaker set)")
-    p.add_argument("--rr", default="orc", choices=("orc", "dsyhs2008", "dsyhs1998"),
-                   help="canoe-body residuary model (default orc)")
+    add_rr_option(p, "--rr")
+    add_sea_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -90,7 +91,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
                                             and abs(args.leeway_deg) <= 90.0):
         raise UserError(f"--leeway-deg = {args.leeway_deg}: allowed -90.0 .. 90.0")
     boat = load_boat(args.boat)
-    hyd = build_hydro(boat, rr_method=args.rr)
+    hyd = build_hydro(boat, rr_method=args.rr_method, sea=args.sea or "orc")
     vs = args.speed_kn * KNOT
     heel = args.heel_deg * DEG
     tws = args.tws_kn * KNOT

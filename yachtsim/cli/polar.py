@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from yachtsim.cli.common import float_list
+from yachtsim.cli.common import add_rr_option, add_sea_option, float_list
 from yachtsim.cli.shipped import boat_arg
 
 
@@ -29,6 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mode", choices=("orc", "balanced"), default="orc",
                    help="orc: drive=drag and heeling=righting moment (ORC 3.1); balanced: also "
                    "sway and yaw (solves leeway and rudder angle)")
+    add_sea_option(p)
+    add_rr_option(p)
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the polar: .json (ours), .csv, .pol (TWA x TWS table, OpenCPN / "
                    "Expedition import), .exp.txt (Expedition's TWS rows of TWA/speed pairs), "
@@ -98,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
     big = len(tws) * (len(twa) + 2) > 250
     progress = _progress if (big and sys.stderr.isatty()) else None
     p = solve_polar(boat, tws, twa, mode=args.mode, check_optimality=args.check_optimality,
-                    progress=progress, chunk_points=200 if progress else 400)
+                    progress=progress, chunk_points=200 if progress else 400,
+                    sea=args.sea or "orc", rr_method=args.rr_method)
     if args.vmc:
         from yachtsim.vpp.vmc import vmc
 
