@@ -100,3 +100,169 @@ def test_induced_heel_multiplier_is_c1_and_keeps_its_points():
         left = (induced.heel_multiplier(h, 0.1) - induced.heel_multiplier(h - e, 0.1)) / e
         right = (induced.heel_multiplier(h + e, 0.1) - induced.heel_multiplier(h, 0.1)) / e
         assert float(right) == pytest.approx(float(left), abs=1e-4)
+
+
+# ---- polars that routers and handicaps use -------------------------------------------------
+@functools.cache
+def small_polar():
+    from yachtsim.vpp.grids import solve_polar
+
+    return solve_polar(YD41, tws_kn=(6, 12, 20), twa_deg=(52, 90, 120, 150))
+
+
+@pytest.mark.slow
+def test_pol_has_one_header_line_the_optima_and_reads_back(tmp_path):
+    from yachtsim.vpp.exports import pol_text
+    from yachtsim.vpp.polar_io import read_polar
+
+    p = small_polar()
+    text = pol_text(p)
+    lines = text.splitlines()
+    assert lines[0].split("\t") == ["TWA\\TWS", "6", "12", "20"]  # the one header line
+    assert not any(ln.startswith(("!", "#")) for ln in lines)  # no comment lines
+    assert lines[1] == "0\t0\t0\t0"
+    rows = {float(ln.split("\t")[0]): ln.split("\t")[1:] for ln in lines[1:]}
+    for i in range(3):  # each TWS's own beat and run optimum is a row with its solved speed
+        for d in (p.beat, p.run):
+            a = round(float(d["angle_deg"][i]), 1)
+            assert float(rows[a][i]) == pytest.approx(float(d["speed_kn"][i]), abs=0.006)
+    angles = sorted(rows)
+    assert angles == sorted(set(angles))
+    f = tmp_path / "yd.pol"
+    f.write_text(text)
+    q = read_polar(f)
+    assert q.tws_kn.tolist() == [6.0, 12.0, 20.0]
+    j = int(np.flatnonzero(q.twa_deg == 90.0)[0])
+    assert q.speed_kn[:, j] == pytest.approx(p.speed_kn[:, 1], abs=0.006)
+    # the reader finds the beat optimum on the table: at the solved optimum (within 0.5 deg)
+    assert q.beat["angle_deg"] == pytest.approx(p.beat["angle_deg"], abs=0.6)
+
+
+@pytest.mark.slow
+def test_router_table_cells_next_to_a_non_converged_point_stay_empty():
+    import copy
+
+    from yachtsim.vpp.exports import router_table
+
+    p = copy.deepcopy(small_polar())
+    p.converged[1, 1] = False  # TWS 12, TWA 90: not converged
+    angles, table = router_table(p)
+    k90 = int(np.flatnonzero(angles == 90.0)[0])
+    assert np.isnan(table[1, k90])
+    # an optimum angle of another TWS between 52 and 120 at TWS 12 is not interpolated
+    inside = [k for k, a in enumerate(angles) if 52 < a < 120 and a != 90.0]
+    assert all(np.isnan(table[1, k]) for k in inside)
+
+
+@pytest.mark.slow
+def test_targets_and_expedition_and_csv_read_back_and_feed_handicap(tmp_path):
+    from yachtsim.vpp.exports import write_polar_file
+    from yachtsim.vpp.polar_io import read_polar
+
+    p = small_polar()
+    for name in ("yd.targets.txt", "yd.csv"):  # files that carry the optima themselves
+        q = read_polar(write_polar_file(p, tmp_path / name))
+        assert q.beat["speed_kn"][1] == pytest.approx(p.beat["speed_kn"][1], abs=0.006), name
+        assert q.run["angle_deg"][2] == pytest.approx(p.run["angle_deg"][2], abs=0.06), name
+    for name in ("yd.exp.txt", "yd.pol"):  # optima found again on the table (PCHIP, 0.1 deg):
+        # the VMG curve is flat near its top, so the VMG is what must come back; on this
+        # 4-angle table the curve between the run point and 150 deg reads up to 1.4 % more
+        # VMG than the solved optimum at 20 kn (the price of reading a coarse table, not of
+        # the file: the solved optimum itself is a row of the file, checked above)
+        q = read_polar(write_polar_file(p, tmp_path / name))
+        assert q.beat["vmg_kn"] == pytest.approx(p.beat["vmg_kn"], rel=3e-3), name
+        assert q.run["vmg_kn"] == pytest.approx(p.run["vmg_kn"], rel=1.5e-2), name
+        assert np.all(q.run["vmg_kn"] >= p.run["vmg_kn"] * (1 - 1e-3)), name
+    t = (tmp_path / "yd.targets.txt").read_text().splitlines()
+    assert t[1].split("\t")[:3] == ["TWS", "UpTWA", "UpBSP"]
+    assert "sea orc" in t[0]
+    q = read_polar(tmp_path / "yd.targets.txt")
+    assert q.beat["heel_deg"][1] == pytest.approx(p.beat["heel_deg"][1], abs=0.06)
+    assert (tmp_path / "yd.csv").read_text().startswith("# yachtsim polar YD-41: mode orc, sea")
+    r = _cli("handicap", str(tmp_path / "yd.pol"), "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["tws_kn"] == [6.0, 12.0, 20.0]
+
+
+@pytest.mark.slow
+def test_summary_and_not_converged_lines_name_points_and_reasons():
+    import copy
+
+    from yachtsim.cli.polar import not_converged_lines, summary_line
+
+    p = small_polar()
+    s = summary_line(p)
+    assert s.startswith("YD-41: 18 points (3 TWS x 4 TWA + beat and run), 0 not converged")
+    assert f"{p.beat['vmg_kn'][0]:.2f}" in s and "sea orc" in s
+    q = copy.deepcopy(p)
+    q.converged[2, 0] = False
+    q.status[2][0] = "stalled"
+    q.run_converged[0] = False
+    lines = not_converged_lines(q)
+    assert lines[0].startswith("not converged: TWS 6 kn, run optimum")
+    assert "TWS 20 kn, TWA 52 deg: stalled" in lines[1]
+
+
+@pytest.mark.slow
+def test_cli_polar_exit_1_names_the_points(monkeypatch, capsys, tmp_path):
+    import copy
+
+    from yachtsim.vpp import grids
+
+    from yachtsim.cli import main as cli_main
+
+    bad = copy.deepcopy(small_polar())
+    bad.converged[0, 0] = False
+    bad.status[0][0] = "max_iter"
+    monkeypatch.setattr(grids, "solve_polar", lambda *a, **k: bad)
+    rc = cli_main.main(["polar", str(YD41), "-o", str(tmp_path / "x.json")])
+    out = capsys.readouterr()
+    assert rc == 1
+    assert "not converged: TWS 6 kn, TWA 52 deg: max_iter" in out.err
+    assert "1 not converged" in out.out and f"wrote {tmp_path / 'x.json'}" in out.out
+
+
+@pytest.mark.slow
+def test_certificate_header_has_the_particulars():
+    from yachtsim.vpp.exports import certificate_text
+    from yachtsim.vpp.handicap import compute_handicaps
+
+    p = small_polar()
+    text = certificate_text(p, compute_handicaps(p))
+    head = text.split("Rated boat velocities")[0]
+    for key in ("LOA", "IMS L", "Displacement", "Crew weight", "Limit of positive stability",
+                "mainsail", "jib", "asym"):
+        assert key in head, key
+    assert "12.50 m" in head  # LOA of the YD-41 file
+    # the LPS is computed from the GZ curve: the YD-41 table stays positive to 40 deg and is
+    # continued to 0 at 103 deg (the default floor)
+    assert "103.0 deg" in head
+
+
+@pytest.mark.slow
+def test_plot_kinds(tmp_path):
+    from yachtsim.vpp.plots import PLOT_KINDS, polar_png, tws_png
+
+    p = small_polar()
+    assert PLOT_KINDS == ("polar", "speed-vs-tws", "heel", "trim")
+    assert polar_png(p, tmp_path / "p.png").stat().st_size > 10000
+    for k in PLOT_KINDS[1:]:
+        assert tws_png(p, tmp_path / f"{k}.png", k).stat().st_size > 10000
+    with pytest.raises(ValueError):
+        tws_png(p, tmp_path / "x.png", "pie")
+
+
+@pytest.mark.slow
+def test_polar_curve_never_overshoots_the_solved_points():
+    from yachtsim.vpp.vmc import polar_curve, splined_speeds
+
+    p = small_polar()
+    for i, t in enumerate(p.tws_kn):
+        a, v = splined_speeds(p, float(t), step_deg=0.5)
+        pts = np.r_[p.beat["speed_kn"][i], p.speed_kn[i], p.run["speed_kn"][i]]
+        assert v.max() <= pts.max() + 1e-9
+        assert v[-1] == pytest.approx(p.run["speed_kn"][i])
+    # zero slope at 180 deg when the last point is there
+    f = polar_curve(np.array([140.0, 160.0, 180.0]), np.array([8.0, 9.0, 9.73]))
+    assert float(f(180.0)) == pytest.approx(9.73)
+    assert float(f(179.99)) <= 9.73

@@ -121,7 +121,8 @@ def test_exports_and_cli_outputs(tmp_path, capsys, polar_json):
     assert main(["polar", BOAT, "--tws-kn", "8,16", "--twa-deg", "60,90,135", "-o", str(out),
                  "--plot", str(png), "--crossover", str(cross)]) == 0
     rows = out.read_text().splitlines()
-    assert rows[0] == "twa_deg,8,16" and rows[1].startswith("60,")
+    assert rows[0].startswith("# yachtsim polar YD-41: mode orc, sea orc")
+    assert rows[1] == "twa_deg,8,16" and rows[2].startswith("60,")
     assert png.read_bytes()[:4] == b"\x89PNG" and cross.stat().st_size > 1000
     # never overwrite without --force
     assert main(["polar", BOAT, "--tws-kn", "8", "-o", str(out)]) == 2

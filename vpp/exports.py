@@ -32,10 +32,20 @@ def _tws_label(t: float) -> str:
     return f"{t:g}"
 
 
+def _setting(p: Polar) -> str:
+    """"mode orc, sea flat, rr orc": how the polar was solved (every output names it)."""
+    parts = [f"mode {p.mode}"]
+    for key, name in (("sea", "sea"), ("rr_method", "rr")):
+        if p.meta.get(key):
+            parts.append(f"{name} {p.meta[key]}")
+    return ", ".join(parts)
+
+
 def csv_text(p: Polar) -> str:
-    """Boat speed (kn), a row per TWA and a column per TWS, then the beat / run rows."""
+    """Boat speed (kn), a row per TWA and a column per TWS, then the beat / run rows; a first
+    ``#`` line names the boat and how it was solved (``read_polar`` skips it)."""
     head = "twa_deg," + ",".join(_tws_label(t) for t in p.tws_kn)
-    lines = [head]
+    lines = [f"# yachtsim polar {p.boat}: {_setting(p)}", head]
     for j, a in enumerate(p.twa_deg):
         lines.append(f"{a:g}," + ",".join(_fmt(p.speed_kn[i, j], 3, ok=p.converged[i, j])
                                         for i in range(p.tws_kn.size)))
@@ -46,28 +56,85 @@ def csv_text(p: Polar) -> str:
     return "\n".join(lines) + "\n"
 
 
-def pol_text(p: Polar) -> str:
-    """Expedition / OpenCPN polar: ``TWA\\TWS`` header, tab separated, knots and degrees.
+def speed_curve(p: Polar, i: int) -> tuple[np.ndarray, np.ndarray]:
+    """(angles_deg, speeds_kn) of TWS row ``i``: its beat optimum, the converged TWA points
+    between the beat and run angles, and its run optimum (the points the one C1 rule,
+    :func:`vpp.vmc.polar_curve`, joins)."""
+    a, v = [], []
+    ba = float(p.beat["angle_deg"][i]) if p.beat_converged[i] else -1.0
+    ra = float(p.run["angle_deg"][i]) if p.run_converged[i] else 181.0
+    if p.beat_converged[i]:
+        a.append(ba)
+        v.append(float(p.beat["speed_kn"][i]))
+    for j, t in enumerate(p.twa_deg):
+        if p.converged[i, j] and ba + 1e-6 < t < ra - 1e-6:
+            a.append(float(t))
+            v.append(float(p.speed_kn[i, j]))
+    if p.run_converged[i]:
+        a.append(ra)
+        v.append(float(p.run["speed_kn"][i]))
+    return np.array(a), np.array(v)
 
-    Rows are the beat angle region (the mean beat angle with the beat speeds), the TWA grid and
-    the run; a non-converged cell is left empty and listed in a ``!`` comment."""
+
+def router_table(p: Polar) -> tuple[np.ndarray, np.ndarray]:
+    """The TWA x TWS table routers read: the polar's TWAs plus every TWS's beat and run
+    optimum angle (0.1 deg), (angles (m,), speeds (n_tws, m) with NaN = empty cell).
+
+    A solved point keeps its own speed. At another TWS's optimum angle the speed is read off
+    that TWS's curve through its own beat, grid and run points with the project's one C1
+    rule (PCHIP, never above or below its neighbours; :func:`vpp.vmc.polar_curve`), and
+    only between two converged neighbours: a cell next to a non-converged point or outside
+    the beat-run range of its TWS stays empty (below the beat angle the solved TWA points are
+    kept as they are)."""
+    from yachtsim.forces.interp import pchip
+
+    ang = {round(float(a), 1) for a in p.twa_deg}
+    for d, conv in ((p.beat, p.beat_converged), (p.run, p.run_converged)):
+        ang |= {round(float(a), 1) for a, c in zip(d["angle_deg"], conv, strict=True) if c}
+    angles = np.array(sorted(ang))
+    out = np.full((p.tws_kn.size, angles.size), np.nan)
+    grid = {round(float(a), 1): j for j, a in enumerate(p.twa_deg)}
+    for i in range(p.tws_kn.size):
+        a, v = speed_curve(p, i)
+        f = pchip(a, v) if a.size >= 2 else None
+        opt = {}
+        if p.beat_converged[i]:
+            opt[round(float(p.beat["angle_deg"][i]), 1)] = float(p.beat["speed_kn"][i])
+        if p.run_converged[i]:
+            opt[round(float(p.run["angle_deg"][i]), 1)] = float(p.run["speed_kn"][i])
+        for k, t in enumerate(angles):
+            if t in opt:
+                out[i, k] = opt[t]
+                continue
+            j = grid.get(t)
+            if j is not None:
+                out[i, k] = p.speed_kn[i, j] if p.converged[i, j] else np.nan
+                continue
+            if f is None or not a[0] < t < a[-1]:
+                continue
+            hi = int(np.searchsorted(a, t))
+            # both neighbours on the curve must be the grid's converged points or optima
+            lo_a, hi_a = a[hi - 1], a[hi]
+            gap = [j2 for j2, g in enumerate(p.twa_deg) if lo_a < g < hi_a]
+            if any(not p.converged[i, j2] for j2 in gap):
+                continue
+            out[i, k] = float(f(t))
+    return angles, out
+
+
+def pol_text(p: Polar) -> str:
+    """The router polar (OpenCPN weather routing, qtVlm, Expedition's table import): exactly
+    one header line ``TWA\\TWS`` with the wind speeds, tab separated, knots and degrees; a
+    TWA 0 row of zeros; every TWS's optimum beat and run angle as rows (:func:`router_table`);
+    an empty cell where no converged value exists. No comment lines (not every reader skips
+    them: docs/vpp.md); the CLI reports non-converged points."""
     tws = p.tws_kn
-    lines = [f"!yachtsim polar {p.boat} mode {p.mode}".rstrip()]
-    bad = [f"TWS {tws[i]:g} TWA {p.twa_deg[j]:g}" for i in range(tws.size)
-           for j in range(p.twa_deg.size) if not p.converged[i, j]]
-    bad += [f"TWS {tws[i]:g} beat" for i in range(tws.size) if not p.beat_converged[i]]
-    bad += [f"TWS {tws[i]:g} run" for i in range(tws.size) if not p.run_converged[i]]
-    if bad:
-        lines.append("!not converged (empty cells): " + "; ".join(bad))
-    lines.append("TWA\\TWS\t" + "\t".join(_tws_label(t) for t in tws))
-    rows: list[tuple[float, list[str]]] = []
-    for j, a in enumerate(p.twa_deg):
-        rows.append((float(a), [f"{p.speed_kn[i, j]:.2f}" if p.converged[i, j] else ""
-                                for i in range(tws.size)]))
-    rows.append((0.0, ["0"] * tws.size))
-    rows.sort(key=lambda r: r[0])
-    for a, cells in rows:
-        lines.append(f"{a:g}\t" + "\t".join(cells))
+    angles, table = router_table(p)
+    lines = ["TWA\\TWS\t" + "\t".join(_tws_label(t) for t in tws),
+             "0\t" + "\t".join("0" for _ in tws)]
+    for k, a in enumerate(angles):
+        lines.append(f"{a:g}\t" + "\t".join("" if not np.isfinite(x) else f"{x:.2f}"
+                                             for x in table[:, k]))
     return "\n".join(lines) + "\n"
 
 
@@ -76,7 +143,7 @@ def expedition_text(p: Polar) -> str:
     separated, beat and run optima included in angle order; a non-converged pair is left out
     and listed in a ``!`` comment."""
     lines = ["!Expedition polar - TWS (kn) in the first column, then TWA (deg) / BSP (kn) "
-             f"pairs; yachtsim {p.boat} mode {p.mode}"]
+             f"pairs; yachtsim {p.boat}, {_setting(p)}"]
     bad = []
     for i, t in enumerate(p.tws_kn):
         pairs = []
@@ -97,6 +164,26 @@ def expedition_text(p: Polar) -> str:
         lines.append(f"{t:g}\t" + "\t".join(f"{a:.1f}\t{v:.2f}" for a, v in pairs))
     if bad:
         lines.insert(1, "!not converged (left out): " + "; ".join(bad))
+    return "\n".join(lines) + "\n"
+
+
+TARGET_COLUMNS = ("TWS", "UpTWA", "UpBSP", "UpHeel", "UpAWA", "UpAWS", "DnTWA", "DnBSP",
+                  "DnHeel", "DnAWA", "DnAWS")
+
+
+def targets_text(p: Polar) -> str:
+    """Expedition-style targets: a row per TWS with the upwind and downwind target TWA, boat
+    speed, heel, AWA and AWS (knots, degrees), tab separated, one header line of column
+    names after one ``!`` comment line; ``-`` where the optimum did not converge."""
+    lines = [f"!yachtsim targets {p.boat}: {_setting(p)}", "\t".join(TARGET_COLUMNS)]
+    for i, t in enumerate(p.tws_kn):
+        cells = [f"{t:g}"]
+        for d, ok in ((p.beat, p.beat_converged[i]), (p.run, p.run_converged[i])):
+            for key, nd in (("angle_deg", 1), ("speed_kn", 2), ("heel_deg", 1), ("awa_deg", 1),
+                            ("aws_kn", 2)):
+                x = float(d.get(key, np.full(p.tws_kn.size, np.nan))[i])
+                cells.append(f"{abs(x):.{nd}f}" if ok and math.isfinite(x) else "-")
+        lines.append("\t".join(cells))
     return "\n".join(lines) + "\n"
 
 
@@ -132,7 +219,8 @@ def certificate_text(p: Polar, h: dict[str, Any]) -> str:
             (_fmt(v, nd, ok=bool(c)) + unit if (bool(c) and math.isfinite(float(v)))
              else NC).rjust(w) for v, c in zip(vals, conv, strict=True))
 
-    out = [f"yachtsim velocity prediction certificate: {p.boat}  (mode {p.mode})", ""]
+    out = [f"yachtsim velocity prediction certificate: {p.boat}  ({_setting(p)})", ""]
+    out += particulars_lines(p)
     out += header("Rated boat velocities in knots (cf. ORC Table 8.1)")
     out.append(row("Beat Angles", p.beat["angle_deg"], p.beat_converged, 1, "°"))
     out.append(row("Beat VMG", p.beat["vmg_kn"], p.beat_converged, 2))
@@ -180,9 +268,38 @@ def certificate_text(p: Polar, h: dict[str, Any]) -> str:
     return "\n".join(out) + "\n"
 
 
+def particulars_lines(p: Polar) -> list[str]:
+    """The boat's particulars as an ORC certificate heads them (from ``meta["particulars"]``
+    and ``meta["handicap_inputs"]``): LOA, IMS L, displacement, crew weight, rated sail
+    areas, limit of positive stability."""
+    pt = p.meta.get("particulars") or {}
+    hi = p.meta.get("handicap_inputs") or {}
+    if not pt and not hi:
+        return []
+
+    def f(v: Any, nd: int, unit: str) -> str:
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            return "-"
+        return f"{x:.{nd}f} {unit}" if math.isfinite(x) else "-"
+
+    rows = [("LOA", f(pt.get("loa_m"), 2, "m")), ("IMS L", f(hi.get("imsl_m"), 3, "m")),
+            ("Displacement", f(pt.get("displacement_kg"), 0, "kg")),
+            ("Crew weight", f(pt.get("crew_kg"), 0, "kg")),
+            ("Limit of positive stability", f(pt.get("lps_deg"), 1, "deg"))]
+    out = ["Particulars"]
+    out += [f"  {k.ljust(30)}{v}" for k, v in rows]
+    sails = pt.get("sail_areas_m2") or {}
+    if sails:
+        out.append("  Rated sail areas")
+        out += [f"    {str(k).ljust(28)}{f(v, 2, 'm2')}" for k, v in sails.items()]
+    return out + [""]
+
+
 def write_polar_file(p: Polar, path: str | Path, force: bool = False) -> Path:
-    """Write ``p`` as JSON / CSV / .pol / .exp.txt (Expedition rows) / .txt (certificate),
-    chosen by the file name."""
+    """Write ``p`` as JSON / CSV / .pol / .exp.txt (Expedition rows) / .targets.txt
+    (Expedition targets) / .txt (certificate), chosen by the file name."""
     from yachtsim.forces.errors import UserError
     from yachtsim.forces.files import check_output_path, write_text_atomic
 
@@ -196,12 +313,15 @@ def write_polar_file(p: Polar, path: str | Path, force: bool = False) -> Path:
         text = pol_text(p)
     elif path.name.lower().endswith(".exp.txt"):
         text = expedition_text(p)
+    elif path.name.lower().endswith(".targets.txt"):
+        text = targets_text(p)
     elif ext == ".txt":
         from yachtsim.vpp.handicap import compute_handicaps
 
         text = certificate_text(p, compute_handicaps(p))
     else:
         raise UserError(f"{path}: unknown output format {ext!r}: use .json, .csv, .pol, "
-                        ".exp.txt (Expedition) or .txt (certificate)")
+                        ".exp.txt (Expedition polar), .targets.txt (Expedition targets) or "
+                        ".txt (certificate)")
     check_output_path(path, force)
     return write_text_atomic(path, text)

@@ -419,6 +419,9 @@ def _to_polar(model: VPPModel, parts: list[PointResults], tws_kn: Arr, twa_deg: 
     hin = handicap_inputs(model)
     if hin:
         meta["handicap_inputs"] = hin
+    pt = particulars(model)
+    if pt:
+        meta["particulars"] = pt
     return Polar(
         tws_kn=tws_kn, twa_deg=twa_deg, grid=grid, converged=ok[:, :na], sail=[r[:na] for r in
                                                                               sail_name],
@@ -429,6 +432,29 @@ def _to_polar(model: VPPModel, parts: list[PointResults], tws_kn: Arr, twa_deg: 
         beat_vmg_by_sail_kn=vm[:, na, :].T, run_vmg_by_sail_kn=vm[:, na + 1, :].T,
         boat=str(getattr(getattr(model, "boat", None), "name", "") or ""), mode=mode,
         compute_s=compute_s, meta=meta)
+
+
+def particulars(model: VPPModel) -> dict[str, Any]:
+    """The boat's particulars an ORC certificate heads with: LOA, displacement, crew weight,
+    limit of positive stability and the rated sail areas (IMS L is in ``handicap_inputs``)."""
+    hp = getattr(model, "hp", None)
+    hydro = getattr(model, "hydro", None)
+    aero = getattr(model, "aero", None)
+    if hp is None or hydro is None:
+        return {}
+    from yachtsim.forces.stability.righting import limit_of_positive_stability_deg
+
+    st = getattr(hydro, "stability", None)
+    sails = {}
+    info = getattr(aero, "info", {}) or {}
+    for row in info.get("sails", []):
+        if row.get("rated", True) and row.get("area_m2") is not None:
+            sails[str(row["name"])] = float(row["area_m2"])
+    return {"loa_m": float(hp.loa_m), "lwl_m": float(hp.lwl_m),
+            "displacement_kg": float(hp.displacement_kg),
+            "crew_kg": float(st.crew_kg) if st is not None else None,
+            "lps_deg": limit_of_positive_stability_deg(st) if st is not None else None,
+            "sail_areas_m2": sails}
 
 
 def handicap_inputs(model: VPPModel) -> dict[str, Any]:

@@ -118,7 +118,10 @@ def all_purpose(twa_deg: Any, speed_kn: Any, beat_angle_deg: Any, beat_vmg_kn: A
 
 def _spline(a: Arr, v: Arr) -> Any:
     """Cubic spline of boat speed vs TWA (not-a-knot; zero slope at 180 deg, where the polar
-    is symmetric); linear through fewer than 4 points."""
+    is symmetric); linear through fewer than 4 points. Used for the chapter-8 all-purpose
+    integral only, because it reproduces ORC Table 8.2 (0.13 s/NM at 6-14 kn, where the
+    display rule :func:`vpp.vmc.polar_curve`, PCHIP, gives 0.20 s/NM); plots, VMC and router
+    tables use ``polar_curve``."""
     from scipy.interpolate import CubicSpline
 
     if a.size < 4:

@@ -181,7 +181,8 @@ class Polar:
         status = d.get("status") or [["converged" if c else "not_converged" for c in row]
                                      for row in conv]
         it = np.array(d.get("iterations", np.zeros((nt, na))), dtype=np.int64)
-        meta = {k: d[k] for k in ("handicap_inputs", "vmc", "sea", "rr_method") if k in d}
+        meta = {k: d[k] for k in ("handicap_inputs", "vmc", "sea", "rr_method", "particulars")
+                if k in d}
         return cls(tws_kn=tws, twa_deg=twa, grid=grid, converged=conv, sail=sail, status=status,
                    iterations=it, beat=beat, run=run, beat_converged=bc, run_converged=rc,
                    beat_sail=d.get("beat_sail") or [None] * nt,

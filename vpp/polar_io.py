@@ -10,7 +10,9 @@
   (or ``TWA/TWS``, ``twa``) followed by the wind speeds, then one row per TWA; tab,
   semicolon, comma or blank separated; comment lines start with ``!`` or ``#``; an empty
   cell is a point with no value; the TWA 0 row is dropped;
-- Expedition's polar rows (one row per TWS, then TWA / boat-speed pairs).
+- Expedition's polar rows (one row per TWS, then TWA / boat-speed pairs);
+- targets (``yachtsim polar -o x.targets.txt``: a header ``TWS UpTWA UpBSP UpHeel UpAWA
+  UpAWS DnTWA DnBSP DnHeel DnAWA DnAWS``, one row per TWS).
 
 Speeds are knots and angles degrees, as in every one of those formats. When a file carries
 no beat / run optimum, it is found on the table: boat speed is interpolated along TWA with
@@ -57,6 +59,8 @@ def read_polar(path: str | Path) -> Polar:
     names = [c.strip().lower() for c in cells]
     if "tws" in names and "twa" in names and "btv" in names:
         return _speed_guide(p, lines)
+    if names[:1] == ["tws"] and "uptwa" in names and "dntwa" in names:
+        return _targets(p, lines)
     if re.match(r"^\s*twa\s*([\\/]\s*tws)?\b", low) or low.startswith("twa"):
         return _table(p, lines)
     if all(_is_num(c) for c in cells) and len(cells) >= 3 and len(cells) % 2 == 1:
@@ -209,6 +213,44 @@ def _expedition(p: Path, lines: list[str]) -> Polar:
     speed = np.array([[data[t].get(a, np.nan) for a in twa] for t in tws])
     _check_speeds(p, speed)
     return polar_from_table(tws, twa, {"speed_kn": speed}, source=str(p))
+
+
+def _targets(p: Path, lines: list[str]) -> Polar:
+    """Expedition-style targets (``yachtsim polar -o x.targets.txt``): a row per TWS with
+    UpTWA, UpBSP, ... DnAWS. The grid holds each TWS's two targets (NaN elsewhere)."""
+    names = [c.strip().lower() for c in _split(lines[0])]
+    rows: dict[float, dict[str, float]] = {}
+    for k, ln in enumerate(lines[1:], start=2):
+        cells = _split(ln)
+        if len(cells) != len(names):
+            raise UserError(f"{p}: line {k}: {len(cells)} values for {len(names)} columns")
+        row = {n: _num(p, k, n, c) for n, c in zip(names, cells, strict=True)}
+        if not math.isfinite(row["tws"]):
+            raise UserError(f"{p}: line {k}: TWS is required on every row")
+        rows[row["tws"]] = row
+    tws = np.array(sorted(rows))
+    angles = sorted({abs(r[c]) for r in rows.values() for c in ("uptwa", "dntwa")
+                     if math.isfinite(r.get(c, np.nan))})
+    twa = np.array(angles)
+    _check_axes(p, tws, twa)
+    grid = {k: np.full((tws.size, twa.size), np.nan) for k in ("speed_kn", "heel_deg",
+                                                                "awa_deg", "aws_kn")}
+    side: dict[str, dict[str, Arr]] = {"up": {}, "dn": {}}
+    for key, col in (("angle_deg", "twa"), ("speed_kn", "bsp"), ("heel_deg", "heel"),
+                     ("awa_deg", "awa"), ("aws_kn", "aws")):
+        for s in ("up", "dn"):
+            side[s][key] = np.array([abs(rows[t].get(s + col, np.nan)) for t in tws])
+    for i in range(tws.size):
+        for s in ("up", "dn"):
+            a = side[s]["angle_deg"][i]
+            if math.isfinite(a):
+                j = int(np.searchsorted(twa, a))
+                for key in grid:
+                    src = side[s]["speed_kn" if key == "speed_kn" else key]
+                    grid[key][i, j] = src[i]
+    _check_speeds(p, grid["speed_kn"])
+    beat, run = dict(side["up"]), dict(side["dn"])
+    return polar_from_table(tws, twa, grid, beat=beat, run=run, source=str(p))
 
 
 def vmg_optima(twa_deg: Arr, speed_kn: Arr) -> tuple[Arr, Arr, Arr, Arr]:

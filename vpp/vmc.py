@@ -1,8 +1,8 @@
 """Velocity made along the course (ORC 7.2.1) from the splined polar at 2-degree intervals.
 
-The best-performance polar of a TWS is splined (cubic, not-a-knot, zero slope at 180 deg) in
-boat speed vs TWA
-through the beat point, the converged TWA points and the run point, and sampled every
+The best-performance polar of a TWS is joined by the one C1 rule (:func:`polar_curve`: PCHIP
+in boat speed vs TWA, zero slope at 180 deg) through the beat point, the converged TWA points
+and the run point, and sampled every
 2 deg between the beat and run angles, on both tacks. To reach a mark at course angle
 theta (relative to the true wind, 0 = dead upwind) the boat may sail one or two legs; the
 best average velocity along the course is where the ray at theta leaves the convex hull of
@@ -23,12 +23,28 @@ from yachtsim.vpp.polar import Polar
 Arr = NDArray[np.float64]
 
 
+def polar_curve(angles_deg: Arr, speeds_kn: Arr) -> Any:
+    """The one rule that joins a polar's solved points (plots, VMC, handicaps, router
+    tables): PCHIP through (TWA, boat speed) (``forces.interp``: C1, and never above or below
+    its neighbouring points, so the curve reads 9.73 kn dead downwind where the VPP says
+    9.73); when the last point is at 180 deg the curve is mirrored there (zero slope at 180,
+    the polar is symmetric). Linear through two points. Returns a callable of the angle."""
+    from yachtsim.forces.interp import pchip
+
+    a = np.asarray(angles_deg, dtype=float)
+    v = np.asarray(speeds_kn, dtype=float)
+    if a.size < 2:
+        return lambda x: np.full(np.shape(x), v[0] if v.size else np.nan)
+    if a[-1] >= 180.0 - 1e-9 and a.size >= 3:
+        a = np.r_[a, 360.0 - a[-2::-1][:2]]
+        v = np.r_[v, v[-2::-1][:2]]
+    return pchip(a, v, "hold")
+
+
 def splined_speeds(polar: Polar, tws_kn: float, step_deg: float = 2.0
                    ) -> tuple[Arr, Arr]:
     """(angles_deg, speeds_kn) of the splined polar at ``tws_kn`` from the beat to the run
     angle every ``step_deg`` (linear interpolation between the polar's TWS rows)."""
-    from yachtsim.vpp.handicap import _spline
-
     tws = np.asarray(polar.tws_kn, dtype=float)
     if not (tws.min() - 1e-9 <= tws_kn <= tws.max() + 1e-9):
         raise ValueError(f"TWS {tws_kn} kn outside the polar's range {tws.min()}..{tws.max()}")
@@ -52,7 +68,7 @@ def splined_speeds(polar: Polar, tws_kn: float, step_deg: float = 2.0
     a = np.r_[b_a, twa[keep], r_a]
     v = np.r_[b_v / math.cos(math.radians(b_a)), spv[keep],
               r_v / max(abs(math.cos(math.radians(r_a))), 1e-9)]
-    f = _spline(a, v)
+    f = polar_curve(a, v)
     grid = np.unique(np.r_[np.arange(math.ceil(b_a / step_deg) * step_deg, r_a, step_deg),
                            b_a, r_a])
     return grid, np.asarray(f(grid), dtype=float)

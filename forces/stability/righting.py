@@ -253,6 +253,19 @@ def righting_arm_m(model: object, heel_rad: np.ndarray) -> np.ndarray:
     return np.sign(h) * s.gz(a)
 
 
+def limit_of_positive_stability_deg(model: object) -> float:
+    """Heel (deg) where the GZ curve in sailing trim (the C1 interpolant) first falls
+    through zero past its peak: the limit of positive stability the certificate prints."""
+    s = _stab(model)
+    h = np.radians(np.arange(1.0, 180.01, 0.05))
+    gz = s.gz(h)
+    neg = np.flatnonzero((gz[1:] <= 0.0) & (gz[:-1] > 0.0))
+    if neg.size == 0:
+        return 180.0
+    k = int(neg[0])
+    return float(np.degrees(h[k] + (h[k + 1] - h[k]) * gz[k] / (gz[k] - gz[k + 1])))
+
+
 def righting_arm_scalar(model: object, heel_rad: float) -> float:
     """:func:`righting_arm_m` for one Python float (the simulator's single-boat path)."""
     s = _stab(model)

@@ -1,4 +1,4 @@
-"""`yachtsim handicap POLAR.json`: ORC chapter-8 handicaps from any polar in our JSON format."""
+"""`yachtsim handicap POLAR`: ORC chapter-8 handicaps from any polar file read_polar reads."""
 
 from __future__ import annotations
 
@@ -10,12 +10,15 @@ from typing import Any
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "handicap", help="time allowances and scoring numbers from a polar JSON",
-        description="Compute ORC chapter-8 handicaps from a polar JSON (ours, solved or not): "
+        "handicap", help="time allowances and scoring numbers from a polar file",
+        description="Compute ORC chapter-8 handicaps from a polar file: our JSON, CSV, .pol or "
+        "Expedition files (yachtsim polar -o), or a third-party .pol table or speed guide: "
         "time allowances 3600/v, windward/leeward and all-purpose courses, GPH, time on "
         "distance / time on time, triple numbers, CDL, and the dynamic allowance and "
         "non-manual-power factor when the polar's handicap_inputs declare them.")
-    p.add_argument("polar", metavar="POLAR.json", help="polar JSON (yachtsim polar --json)")
+    p.add_argument("polar", metavar="POLAR",
+                   help="polar file: .json, .csv, .pol, .exp.txt, .targets.txt (yachtsim polar "
+                   "-o) or a third-party .pol / speed guide")
     p.add_argument("--no-corrections", action="store_true",
                    help="ignore declared dynamic allowance / non-manual power")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -29,9 +32,9 @@ def _n(v: Any, nd: int) -> str:
 def run(args: argparse.Namespace) -> int:
     from yachtsim.cli.common import print_json
     from yachtsim.vpp.handicap import compute_handicaps
-    from yachtsim.vpp.polar import Polar
+    from yachtsim.vpp.polar_io import read_polar
 
-    p = Polar.load(args.polar)
+    p = read_polar(args.polar)
     h = compute_handicaps(p, apply_corrections=not args.no_corrections)
     if args.json:
         print_json(h)

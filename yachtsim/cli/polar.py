@@ -32,11 +32,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_sea_option(p)
     add_rr_option(p)
     p.add_argument("-o", "--output", metavar="FILE",
-                   help="write the polar: .json (ours), .csv, .pol (TWA x TWS table, OpenCPN / "
-                   "Expedition import), .exp.txt (Expedition's TWS rows of TWA/speed pairs), "
-                   ".txt (certificate)")
+                   help="write the polar: .json (ours), .csv, .pol (router table: OpenCPN, "
+                   "qtVlm, Expedition import), .exp.txt (Expedition's TWS rows of TWA/speed "
+                   "pairs), .targets.txt (Expedition targets), .txt (certificate)")
     p.add_argument("--orc-data", metavar="FILE.json", help="write the orc-data 'vpp' block")
-    p.add_argument("--plot", metavar="FILE.png", help="write a polar diagram")
+    p.add_argument("--plot", metavar="FILE.png", help="write a picture (--plot-kind)")
+    p.add_argument("--plot-kind", choices=("polar", "speed-vs-tws", "heel", "trim"),
+                   default="polar",
+                   help="what --plot draws: polar (speed vs TWA per TWS, default), "
+                   "speed-vs-tws, heel (beat/reach/run vs TWS), trim (FLAT, REEF, crew vs TWS)")
     p.add_argument("--crossover", metavar="FILE.png", help="write the sail-crossover chart")
     p.add_argument("--rerun", metavar="FILE.rrd", help="write a rerun recording of the polar")
     p.add_argument("--vmc", type=float_list, default=None, metavar="LIST",
@@ -62,6 +66,46 @@ def table_text(p: Any) -> str:
     text = certificate_text(p, compute_handicaps(p))
     return text.split("Time Allowances")[0].rstrip() + "\n" + \
         f"{p.n_not_converged} point(s) not converged; compute {p.compute_s:.3f} s\n"
+
+
+OUTPUT_KINDS = ((".json", "polar JSON"), (".csv", "CSV table"), (".pol", "router polar"),
+                (".exp.txt", "Expedition polar"), (".targets.txt", "Expedition targets"),
+                (".txt", "certificate"), (".png", "picture"), (".rrd", "rerun recording"))
+
+
+def _kind(path: str) -> str:
+    low = path.lower()
+    return next((k for ext, k in OUTPUT_KINDS if low.endswith(ext)), "file")
+
+
+def summary_line(p: Any) -> str:
+    """One line: points, non-converged, beat / run VMG at each TWS, how it was solved."""
+    def vals(d: Any, conv: Any) -> str:
+        return " ".join(f"{v:.2f}" if c else "nc" for v, c in zip(d["vmg_kn"], conv,
+                                                                   strict=True))
+
+    n = p.converged.size + p.tws_kn.size * 2
+    tws = "/".join(f"{t:g}" for t in p.tws_kn)
+    setting = f"mode {p.mode}, sea {p.meta.get('sea', 'orc')}, rr {p.meta.get('rr_method', 'orc')}"
+    return (f"{p.boat}: {n} points ({p.tws_kn.size} TWS x {p.twa_deg.size} TWA + beat and run), "
+            f"{p.n_not_converged} not converged; TWS {tws} kn: beat VMG "
+            f"{vals(p.beat, p.beat_converged)} kn, run VMG {vals(p.run, p.run_converged)} kn "
+            f"({setting})")
+
+
+def not_converged_lines(p: Any) -> list[str]:
+    """Every point that did not converge, with the solver's reason."""
+    out = []
+    for i, t in enumerate(p.tws_kn):
+        for j, a in enumerate(p.twa_deg):
+            if not p.converged[i, j]:
+                out.append(f"not converged: TWS {t:g} kn, TWA {a:g} deg: {p.status[i][j]} "
+                           "(no sail set reached equilibrium)")
+        for name, conv in (("beat", p.beat_converged), ("run", p.run_converged)):
+            if not conv[i]:
+                out.append(f"not converged: TWS {t:g} kn, {name} optimum: no sail set reached "
+                           "equilibrium")
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -116,9 +160,12 @@ def run(args: argparse.Namespace) -> int:
 
         write_text_atomic(args.orc_data, to_json_text({"name": p.boat, "vpp": orc_data_vpp(p)}))
     if args.plot:
-        from yachtsim.vpp.plots import polar_png
+        from yachtsim.vpp.plots import polar_png, tws_png
 
-        polar_png(p, args.plot)
+        if args.plot_kind == "polar":
+            polar_png(p, args.plot)
+        else:
+            tws_png(p, args.plot, args.plot_kind)
     if args.crossover:
         from yachtsim.vpp.plots import crossover_png
 
@@ -131,9 +178,15 @@ def run(args: argparse.Namespace) -> int:
         rows = polar_record(p)
         write_atomic(args.rerun, oserror_writes(lambda tmp: save_polar_rrd(tmp, rows)),
                      verify=check_rrd)
+    for line in not_converged_lines(p):
+        print(line, file=sys.stderr)
     if args.json:
         print_json(p.to_json_dict())
-    elif not args.output:
+    elif outs:
+        for o in outs:
+            print(f"wrote {o} ({_kind(o)})")
+        print(summary_line(p))
+    if not args.json and not args.output:
         sys.stdout.write(table_text(p))
         if args.vmc:
             sys.stdout.write("VMC (kn) to a mark at course angle (deg off the true wind)\n")
