@@ -41,17 +41,29 @@ def test_equilibrium_equations_hold_at_solution(polar):
 
 
 def test_optimality_by_independent_perturbation(polar):
-    """Perturb FLAT, REEF and crew one at a time by +/-0.01 and re-solve: no speed gain."""
+    """Perturb the trim one control at a time by +/-0.01 and re-solve: no speed gain. The jib
+    (upwind) sets follow ORC's de-powering sequence (5.1.3: FLAT to Flat_MIN first, then the
+    reef): they are perturbed along it (FLAT while REEF = 1, REEF once FLAT = Flat_MIN);
+    the other sets in FLAT and REEF independently; the crew always."""
+    from yachtsim.vpp.grids import path_flat_min
+
     m = StandIn()
     eq = Equilibrium(m, "orc")
+    fmin_path = path_flat_min(m)
     rows = []
     for i in range(polar.tws_kn.size):
         for j in range(polar.twa_deg.size):
             s = polar.sail_sets.index(polar.sail[i][j])
             base = [polar.grid[k][i, j] for k in ("flat", "reef", "crew")]
+            fp = fmin_path[s]
             for k, d in ((0, 0.01), (0, -0.01), (1, 0.01), (1, -0.01), (2, 0.01), (2, -0.01)):
                 c = list(base)
-                c[k] = float(np.clip(c[k] + d, [m.flat_min[s], m.reef_min[s], -1][k], 1.0))
+                if np.isfinite(fp) and k < 2:  # one position on the sequence
+                    pos = c[0] if c[1] >= 1.0 - 1e-12 else fp - (1.0 - c[1])
+                    pos = min(pos + d, 1.0)
+                    c[0], c[1] = max(pos, fp), 1.0 - max(fp - pos, 0.0)
+                else:
+                    c[k] = float(np.clip(c[k] + d, [m.flat_min[s], m.reef_min[s], -1][k], 1.0))
                 rows.append((i, j, s, *c))
     r = np.array(rows)
     i, j, s = r[:, 0].astype(int), r[:, 1].astype(int), r[:, 2].astype(int)
@@ -167,10 +179,10 @@ def test_non_converged_points_are_flagged_everywhere():
     assert d["converged"][1][:2] == [False, False]
     assert d["beat_vmg_kn"][1] is None and d["n_not_converged"] == 3
     assert d["status"][1][0] != "converged"
-    csv = csv_text(p).splitlines()
-    assert csv[1].split(",")[2] == "nc" and csv[3].split(",")[2] != "nc"
-    pol = pol_text(p)
-    assert "not converged" in pol and "TWS 20 TWA 52" in pol
+    csv = csv_text(p).splitlines()  # csv[0]: the "#" line naming how it was solved
+    assert csv[2].split(",")[2] == "nc" and csv[4].split(",")[2] != "nc"
+    pol = pol_text(p)  # routers: one header line, no comments; non-converged = empty cell
+    assert not any(ln.startswith(("!", "#")) for ln in pol.splitlines())
     row52 = [ln for ln in pol.splitlines() if ln.startswith("52\t")][0]
     assert row52.split("\t")[2] == ""
     assert orc_data_vpp(p)["52"][1] is None

@@ -92,6 +92,25 @@ class Equilibrium:
             self.h = np.array([1e-6, 1e-7, 1e-7, 1e-7])
         self.calls = 0
         self.points = 0
+        self.path_fmin: np.ndarray | None = None  # see trim()
+
+    def trim(self, c: Arr, s: NDArray[np.int64]) -> tuple[Arr, Arr]:
+        """(FLAT, REEF) the force model gets from the controls. For the sail sets with a
+        finite ``path_fmin[set]`` (the jib sets) control 0 is the position on ORC's
+        de-powering sequence (5.1.3 "DE-POWERING WITH JIB"): from 1 down to Flat_MIN it is
+        FLAT (full sails); below, FLAT stays at Flat_MIN and REEF (RED/2) falls by the same
+        amount, reducing the jib first, then the main (the RED split of the aero model);
+        control 1 is then unused. Other sets: FLAT and REEF are the controls themselves."""
+        flat, reef = c[:, 0], c[:, 1]
+        if self.path_fmin is None:
+            return flat, reef
+        fm = self.path_fmin[s]
+        on = np.isfinite(fm)
+        if not np.any(on):
+            return flat, reef
+        fmv = np.where(on, fm, 0.0)
+        return (np.where(on, np.maximum(flat, fmv), flat),
+                np.where(on, 1.0 - np.maximum(fmv - flat, 0.0), reef))
 
     # -- residuals -------------------------------------------------------------------------
     def raw(self, x: Arr, c: Arr, s: NDArray[np.int64], tws: Arr) -> tuple[Arr, Arr]:
@@ -100,16 +119,17 @@ class Equilibrium:
         self.points += x.shape[0]
         m = self.model
         pen = np.where(self.spin[s], 1.0, 0.0)
+        flat, reef = self.trim(c, s)
         if self.mode == "orc":
             v, heel = x[:, 0], x[:, 1]
-            t = m.orc(s, tws, np.abs(c[:, 3]), v, heel, c[:, 0], c[:, 1], c[:, 2])
+            t = m.orc(s, tws, np.abs(c[:, 3]), v, heel, flat, reef, c[:, 2])
             drag = t.drag_N + pen * spinnaker_heel_penalty_N(heel, m.displacement_kg)
             r = np.stack([t.drive_N - drag, t.heeling_moment_Nm - t.righting_moment_Nm], axis=1)
             ref = np.stack([np.maximum(np.abs(drag), 1.0),
                             np.maximum(np.abs(t.righting_moment_Nm), 10.0)], axis=1)
             return r, ref
         u, v, phi, delta = x[:, 0], x[:, 1], x[:, 2], x[:, 3]
-        b = m.body(s, tws, c[:, 3], u, v, phi, delta, c[:, 0], c[:, 1], c[:, 2])
+        b = m.body(s, tws, c[:, 3], u, v, phi, delta, flat, reef, c[:, 2])
         tack = np.where(c[:, 3] >= 0.0, 1.0, -1.0)
         heel = np.maximum(-tack * phi, 0.0)
         xf = b.X_N - pen * spinnaker_heel_penalty_N(heel, m.displacement_kg)

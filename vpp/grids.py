@@ -119,16 +119,33 @@ def flat8(model: VPPModel) -> float:
         s = np.array(ups[:1])
         c0, lo, hi, free = _bounds(model, s, np.array([52 * DEG]), np.array([OBJ_SPEED]),
                                    use_flat8=False)
-        eq = Equilibrium(model, "orc")
+        eq = _equilibrium(model, "orc", use_flat8=False)
         r = optimise(eq, s, np.array([8 * KNOT]), c0, lo, hi, free, np.array([OBJ_SPEED]),
                      starts=DEFAULT_STARTS)
         if r.solution.status[0] == CONVERGED:
-            val = float(r.controls[0, 0])
+            val = float(eq.trim(r.controls, s)[0][0])
     try:
         model._vpp_flat8 = val  # type: ignore[attr-defined]
     except AttributeError:
         pass
     return val
+
+
+def path_flat_min(model: VPPModel, use_flat8: bool = True) -> Arr:
+    """Flat_MIN per sail set for the sets that follow ORC's de-powering sequence with a jib
+    (5.1.3: FLAT to Flat_MIN = 0.42 Flat8 first, then the jib, then the main;
+    :meth:`vpp.equilibrium.Equilibrium.trim`), NaN for the others (FLAT and REEF free)."""
+    fmin = np.asarray(model.flat_min, dtype=float).copy()
+    up = np.array([k == KIND_UPWIND for k in model.kinds])
+    if use_flat8:
+        fmin = np.where(up, fmin * flat8(model), fmin)
+    return np.where(up, fmin, np.nan)
+
+
+def _equilibrium(model: VPPModel, mode: str, use_flat8: bool = True) -> Equilibrium:
+    eq = Equilibrium(model, mode)
+    eq.path_fmin = path_flat_min(model, use_flat8)
+    return eq
 
 
 def _bounds(model: VPPModel, s: NDArray[np.int64], twa0: Arr, kind: NDArray[np.int64],
@@ -140,9 +157,13 @@ def _bounds(model: VPPModel, s: NDArray[np.int64], twa0: Arr, kind: NDArray[np.i
     if use_flat8:
         up = np.array([k == KIND_UPWIND for k in model.kinds])
         fmin = np.where(up, fmin * flat8(model), fmin)
-    lo[:, 0] = fmin[s]
+    rmin = np.asarray(model.reef_min, dtype=float)[s]
+    path = np.isfinite(path_flat_min(model, use_flat8))[s]
+    # the de-powering sequence (jib sets): control 0 runs from 1 (full power) through
+    # Flat_MIN down to Flat_MIN - (1 - REEF_MIN) (minimum jib, then mainsail reduced)
+    lo[:, 0] = np.where(path, fmin[s] - (1.0 - rmin), fmin[s])
     hi[:, 0] = 1.0
-    lo[:, 1] = np.asarray(model.reef_min)[s]
+    lo[:, 1] = np.where(path, 1.0, rmin)
     hi[:, 1] = 1.0
     lo[:, 2], hi[:, 2] = -1.0, 1.0
     lo[:, 3] = np.where(kind == OBJ_VMG_UP, BEAT_RANGE_DEG[0] * DEG,
@@ -150,6 +171,7 @@ def _bounds(model: VPPModel, s: NDArray[np.int64], twa0: Arr, kind: NDArray[np.i
     hi[:, 3] = np.where(kind == OBJ_VMG_UP, BEAT_RANGE_DEG[1] * DEG,
                         np.where(kind == OBJ_VMG_DOWN, RUN_RANGE_DEG[1] * DEG, twa0))
     free = np.ones((p, N_CONTROLS), dtype=bool)
+    free[:, 1] = ~path
     free[:, 3] = kind != OBJ_SPEED
     c0 = np.stack([np.ones(p), np.ones(p), np.zeros(p), twa0], axis=1)
     return c0, lo, hi, free
@@ -216,7 +238,7 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
     c0[:, 3] = np.clip(c0[:, 3], lo[:, 3], hi[:, 3])
     use = np.where(free[:, 3], lo[:, 3] <= hi[:, 3], np.abs(c0[:, 3]) >= tmin[s] - 1e-12)
     kidx = np.flatnonzero(use)
-    eq = Equilibrium(model, "orc")
+    eq = _equilibrium(model, "orc")
     kk = kind[pt]
     tstarts = np.full((s.size, len(BEAT_ALT_DEG)), np.nan)
     tstarts[kk == OBJ_VMG_UP] = np.asarray(BEAT_ALT_DEG) * DEG
@@ -234,14 +256,14 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
     gain = np.full(s.size, np.nan)
     eq_final = eq
     if mode == "balanced":
-        eqb = Equilibrium(model, "balanced")
+        eqb = _equilibrium(model, "balanced")
         cb = res.controls.copy()
         cb[:, 3] *= tack[pt]
         lob, hib = lo.copy(), hi.copy()
         lob[:, 3], hib[:, 3] = np.where(tack[pt] > 0, lo[:, 3], -hi[:, 3]), \
             np.where(tack[pt] > 0, hi[:, 3], -lo[:, 3])
-        t = model.orc(s, tws, np.abs(cb[:, 3]), res.x[:, 0], res.x[:, 1], cb[:, 0], cb[:, 1],
-                      cb[:, 2])
+        fb, rb_ = eq.trim(cb, s)
+        t = model.orc(s, tws, np.abs(cb[:, 3]), res.x[:, 0], res.x[:, 1], fb, rb_, cb[:, 2])
         xb0 = eqb.orc_to_balanced_guess(res.x, cb, np.asarray(t.leeway_rad, dtype=float))
         # only the sail sets within BALANCED_WINDOW of the point's best orc objective
         ob = res.objective.reshape(npts, nset)
@@ -270,7 +292,8 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
     v = speed_ms(mode, x)
     heel = heel_lee_rad(mode, x, c[:, 3])
     orc_heel = np.maximum(heel, 0.0)
-    t = model.orc(s, tws, np.abs(c[:, 3]), v, orc_heel, c[:, 0], c[:, 1], c[:, 2])
+    flat, reef = eq.trim(c, s)
+    t = model.orc(s, tws, np.abs(c[:, 3]), v, orc_heel, flat, reef, c[:, 2])
     if mode == "orc":
         leeway = np.asarray(t.leeway_rad, dtype=float)
         rudder = np.full(s.size, np.nan)
@@ -282,7 +305,7 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
     obj = np.where(conv, res.objective, -np.inf)
     per = {
         "speed_ms": v, "heel_rad": heel, "leeway_rad": leeway, "rudder_rad": rudder,
-        "flat": c[:, 0], "reef": c[:, 1], "crew": c[:, 2], "twa_rad": np.abs(c[:, 3]),
+        "flat": flat, "reef": reef, "crew": c[:, 2], "twa_rad": np.abs(c[:, 3]),
         "aws_ms": np.asarray(t.aws_ms, dtype=float), "awa_rad": np.asarray(t.awa_rad, float),
         "objective": obj, "residual_rel": np.max(np.abs(sol.residual_rel), axis=1),
         "iterations": sol.iterations.astype(float), "status": sol.status.astype(float),

@@ -159,6 +159,11 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
                     ch = c[nf].copy()
                     ch[:, 0] = lo[nf, 0]
                     ch[:, 1] = np.maximum(lo[nf, 1], rq * (hi[nf, 1] - lo[nf, 1]) + lo[nf, 1])
+                    # on the jib sets' de-powering sequence (REEF not free) the same reefs
+                    # are positions on it below Flat_MIN (Equilibrium.trim)
+                    seq = ~free[nf, 1]
+                    ch[:, 0] = np.where(seq, lo[nf, 0] + rq * (hi[nf, 0] - lo[nf, 0]) * 0.5,
+                                        ch[:, 0])
                     ch[:, 2] = hi[nf, 2]
                     wide = free[nf, 3] & (kind[nf] == OBJ_VMG_UP)
                     ch[:, 3] = np.where(wide, np.clip(np.sign(ch[:, 3]) * (np.abs(ch[:, 3])
