@@ -85,23 +85,27 @@ class SteadyInfo:
 _VPP_CACHE: dict[Any, Any] = {}
 
 
-def vpp_forces(boat: Boat) -> Any:
-    """The VPP's force wrapper for ``boat`` (built once per boat and process), or None."""
-    key = boat
+def vpp_forces(boat: Boat, sea: str = "orc") -> Any:
+    """The VPP's force wrapper for ``boat`` in sea state ``sea`` (built once per boat, sea
+    and process), or None. The sea reaches the force model here, through
+    ``build_hydro(sea=...)``; the simulator's own forces have no added resistance in waves,
+    so the sea changes the VPP steady states, trim tables and beat angles only."""
+    key = (boat, sea)
     if key not in _VPP_CACHE:
         try:
             from yachtsim.vpp.model import BoatForces
 
-            _VPP_CACHE[key] = BoatForces(boat)
+            _VPP_CACHE[key] = BoatForces(boat, sea=sea)
         except ImportError:
             _VPP_CACHE[key] = None
     return _VPP_CACHE[key]
 
 
-def _vpp_steady_one(boat: Boat, tws_ms: float, twa: float, sail_set: Any) -> Any:
-    key = ("steady", boat, round(tws_ms, 9), round(twa, 9), sail_set)
+def _vpp_steady_one(boat: Boat, tws_ms: float, twa: float, sail_set: Any,
+                    sea: str = "orc") -> Any:
+    key = ("steady", boat, round(tws_ms, 9), round(twa, 9), sail_set, sea)
     if key not in _VPP_CACHE:
-        bf = vpp_forces(boat)
+        bf = vpp_forces(boat, sea)
         res = None
         if bf is not None:
             try:
@@ -130,14 +134,15 @@ class _VppBatch:
     awa_rad: NDArray
 
 
-def _vpp_steady(boat: Boat, tws_ms: float, twa: NDArray, sail_set: Any) -> _VppBatch | None:
+def _vpp_steady(boat: Boat, tws_ms: float, twa: NDArray, sail_set: Any,
+                sea: str = "orc") -> _VppBatch | None:
     """VPP ``balanced`` steady states for each (unique) TWA of ``twa``."""
     twa = np.atleast_1d(np.asarray(twa, float))
     key = np.round(twa, 9)
     if np.unique(key).size > 8:  # an ensemble with spread TWAs: VPP guesses on a 2-deg grid
         key = np.round(twa / (2 * DEG)) * (2 * DEG)  # (the simulator's Newton solve refines)
     uniq, inv = np.unique(key, return_inverse=True)
-    sols = [_vpp_steady_one(boat, tws_ms, float(a), sail_set) for a in uniq]
+    sols = [_vpp_steady_one(boat, tws_ms, float(a), sail_set, sea) for a in uniq]
     if any(s is None for s in sols):
         return None
     names = ("converged", "u_ms", "v_ms", "phi_rad", "rudder_rad", "flat", "reef", "crew",
@@ -146,12 +151,12 @@ def _vpp_steady(boat: Boat, tws_ms: float, twa: NDArray, sail_set: Any) -> _VppB
     return _VppBatch(**cols)
 
 
-def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False) -> float:
+def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False, sea: str = "orc") -> float:
     """Optimum VMG TWA (rad, positive) from the VPP polar, 42/150 deg without a VPP."""
-    key = ("beat", boat, round(tws_ms, 9), downwind)
+    key = ("beat", boat, round(tws_ms, 9), downwind, sea)
     if key not in _VPP_CACHE:
         ang = (150.0 if downwind else 42.0) * DEG
-        bf = vpp_forces(boat)
+        bf = vpp_forces(boat, sea)
         if bf is not None:
             try:
                 from yachtsim.vpp.grids import solve_polar
@@ -180,7 +185,7 @@ def steady_state(dyn: Dynamics, env: Env, twa_rad, *, sail_set: Any = 0, refine:
         np.broadcast_to(np.asarray(heading_rad, float), (n,)).copy()
     side = np.where(twa >= 0, 1.0, -1.0)
     notes: list[str] = []
-    vs = _vpp_steady(dyn.boat, float(tws[0]), twa, sail_set) \
+    vs = _vpp_steady(dyn.boat, float(tws[0]), twa, sail_set, _sea(dyn)) \
         if dyn.aero_model is not None and float(tws[0]) > 0.1 else None
     nan = np.full(n, np.nan)
     if vs is not None:
@@ -251,13 +256,18 @@ def steady_state(dyn: Dynamics, env: Env, twa_rad, *, sail_set: Any = 0, refine:
     return st, info
 
 
-def trim_table_for(boat: Boat, tws_ms: float) -> TrimTable:
+def _sea(dyn: Any) -> str:
+    """The sea state of a built simulator: its hydro model's (``build_hydro(sea=...)``)."""
+    return str(getattr(getattr(dyn, "hydro_model", None), "sea", "orc"))
+
+
+def trim_table_for(boat: Boat, tws_ms: float, sea: str = "orc") -> TrimTable:
     """Auto-trim table from the VPP (optimum FLAT/REEF/crew vs AWA at this TWS, ORC mode)."""
-    key = ("trim", boat, round(tws_ms, 9))
+    key = ("trim", boat, round(tws_ms, 9), sea)
     if key in _VPP_CACHE:
         return _VPP_CACHE[key]
     table = default_table()
-    bf = vpp_forces(boat)
+    bf = vpp_forces(boat, sea)
     if bf is not None:
         try:
             from yachtsim.vpp.grids import trim_table
@@ -348,9 +358,11 @@ def _rudder_table_from_log(path: str, scn: Scenario) -> list[list[float]]:
 
 def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                    controller: str | None = None, n: int | None = None,
-                   ensemble: bool = True, boat: Boat | None = None) -> ScenarioSetup:
+                   ensemble: bool = True, boat: Boat | None = None,
+                   sea: str | None = None) -> ScenarioSetup:
     """Build boat, dynamics, environment, initial state and controllers from a scenario
-    (``boat``: an already built boat instead of the scenario's boat file, as a sweep does)."""
+    (``boat``: an already built boat instead of the scenario's boat file, as a sweep does;
+    ``sea`` ("orc" | "flat") overrides the scenario's ``sea`` key)."""
     if not isinstance(scn, Scenario):
         scn = load_scenario(scn)
     if (controller or scn.controller) == "prescribed":
@@ -364,7 +376,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
     opts = DynOptions(munk=bool(dsec.get("munk", True)),
                       heave_pitch=bool(dsec.get("heave_pitch", True)),
                       flog_cd=float(dsec.get("flog_cd", 0.3)))
-    bf = vpp_forces(boat)
+    bf = vpp_forces(boat, sea or scn.sea)
     dyn = build_dynamics(boat, opts, aero=bf.aero if bf is not None else "build",
                          hydro=bf.hydro if bf is not None else "build")
     dt = float(dt_s if dt_s is not None else scn.dt_s)
@@ -426,7 +438,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         twa_spec = 0.0 if "heading_deg" in ini else 45.0
     if isinstance(twa_spec, str):
         sgn = -1.0 if twa_spec.startswith("-") else 1.0
-        twa_mag = beat_angle(boat, tws0, downwind=twa_spec.endswith("run"))
+        twa_mag = beat_angle(boat, tws0, downwind=twa_spec.endswith("run"), sea=_sea(dyn))
         twa0 = sgn * twa_mag
     else:
         twa0 = float(twa_spec) * DEG
@@ -490,8 +502,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         v = float(val) * (DEG if name in ("rudder", "tab") and prop == "rate" else 1.0)
         over.setdefault(name, {})[prop] = v
     auto = bool(tsec.get("auto", True))
-    table = trim_table_for(boat, tws0) if auto and am is not None and tws0 > 0.1 else (
-        default_table() if auto else None)
+    table = trim_table_for(boat, tws0, _sea(dyn)) if auto and am is not None and tws0 > 0.1 \
+        else (default_table() if auto else None)
     if table is not None and mode == "steady":
         tmp = Simulation(dyn, st.select(slice(0, 1)), make_env(wind, 1), dt_s=dt,
                          autotrim=False, controller="none")
@@ -540,18 +552,18 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
 
 
 def _from_scenario(cls, path, dt_s: float | None = None, controller: str | None = None,
-                   n: int | None = None) -> Simulation:
-    return setup_scenario(path, dt_s=dt_s, controller=controller, n=n).sim
+                   n: int | None = None, sea: str | None = None) -> Simulation:
+    return setup_scenario(path, dt_s=dt_s, controller=controller, n=n, sea=sea).sim
 
 
 def _from_parts(cls, boat: Boat | str, state: BoatState, wind: WindField | Env | float,
                 controller: str = "autopilot-twa", target_deg: float | None = None,
                 autotrim: bool = True, dt_s: float = 0.02, current_kn: float = 0.0,
-                current_toward_deg: float = 0.0, gains: AutopilotGains | None = None
-                ) -> Simulation:
+                current_toward_deg: float = 0.0, gains: AutopilotGains | None = None,
+                sea: str = "orc") -> Simulation:
     if not isinstance(boat, Boat):
         boat = load_boat(boat)
-    bf = vpp_forces(boat)
+    bf = vpp_forces(boat, sea)
     dyn = build_dynamics(boat, aero=bf.aero if bf is not None else "build",
                          hydro=bf.hydro if bf is not None else "build")
     if isinstance(wind, Env):
@@ -563,7 +575,8 @@ def _from_parts(cls, boat: Boat | str, state: BoatState, wind: WindField | Env |
     table = None
     if autotrim:
         tws0 = float(env.wind_at(0.0)[0][0])
-        table = trim_table_for(boat, tws0) if dyn.aero_model is not None else default_table()
+        table = trim_table_for(boat, tws0, _sea(dyn)) if dyn.aero_model is not None \
+            else default_table()
     sim = cls(dyn, state, env, dt_s=dt_s, gains=gains, autopilot_mode=mode,
               controller="none" if controller == "none" else "autopilot", autotrim=table)
     if target_deg is not None:

@@ -187,6 +187,7 @@ class RunLog:
                     "scenario_file": str(scn.path), "boat_file": str(scn.boat_path),
                     "seed": str(scn.seed), "dt_s": repr(setup.sim.dt_s),
                     "members": str(n), "sail_sets": ",".join(sail_sets(setup)),
+                    "sea": str(getattr(setup.sim.dyn.hydro_model, "sea", "orc")),
                     "yachtsim_version": __version__}}, overwrite=True)
             except OSError as exc:
                 self.tmp.unlink(missing_ok=True)

@@ -433,9 +433,10 @@ def branch(
     course_deg: float | None = None,
     start_line_latlon: tuple[float, float, float, float] | None = None,
     gun_s: float | None = None, boat_length_m: float | None = None,
-    mark_latlon: tuple[float, float] | None = None,
+    mark_latlon: tuple[float, float] | None = None, sea: str = "orc",
 ) -> BranchResult:
-    """Simulate from the estimated state at ``t0_s`` (see the module docstring)."""
+    """Simulate from the estimated state at ``t0_s`` (see the module docstring); ``sea``
+    ("orc" | "flat") is the sea state of the VPP trim tables the branch uses."""
     try:
         from yachtsim.sim.api import Controls, Simulation
     except ImportError as exc:
@@ -468,7 +469,7 @@ def branch(
             raise ReplayError(f"--whatif {whatif}: not one of {', '.join(WHATIFS)} and no such "
                               "scenario file")
         try:
-            sim = Simulation.from_scenario(str(p), dt_s=dt_s)
+            sim = Simulation.from_scenario(str(p), dt_s=dt_s, sea=sea)
         except UserError as exc:
             raise ReplayError("; ".join(exc.problems)) from None
         sim.env.wind = wind  # the recorded wind, not the scenario's
@@ -476,7 +477,8 @@ def branch(
         notes.append(f"scenario {p}: its boat, controller and manoeuvres (times from the "
                      "branch instant) run from the estimated state in the recorded wind")
     else:
-        sim = Simulation.from_parts(boat, init, wind, controller="none", autotrim=True, dt_s=dt_s)
+        sim = Simulation.from_parts(boat, init, wind, controller="none", autotrim=True, dt_s=dt_s,
+                                    sea=sea)
     n_steps = int(round(duration_s / dt_s))
     every = max(1, int(round(log_every_s / dt_s)))
     rows: list[dict[str, float]] = []

@@ -39,6 +39,7 @@ SCHEMA: dict[str, Any] = {
     "dt_s": POS,
     "seed": INT,
     "controller": ("autopilot", "prescribed", "none"),
+    "sea": ("orc", "flat"),  # sea state of the VPP steady states (docs/vpp.md); --sea wins
     "wind": {
         "tws_kn": NONNEG, "twd_deg": NUM, "gust_sigma_kn": NONNEG, "gust_dir_sigma_deg": NONNEG,
         "gust_tau_s": POS, "osc_amplitude_deg": NONNEG, "osc_period_s": NONNEG,
@@ -164,6 +165,7 @@ class Scenario:
     seed: int
     controller: str
     manoeuvres: list[dict[str, Any]] = field(default_factory=list)
+    sea: str = "orc"  # "orc" | "flat": reaches the force model via build_hydro(sea=...)
 
     def section(self, name: str) -> dict[str, Any]:
         return dict(self.data.get(name, {}))
@@ -473,4 +475,5 @@ def scenario_from_dict(data: dict[str, Any], path: Path) -> Scenario:
                     boat_path=boat_path, duration_s=float(data["duration_s"]),
                     dt_s=float(data.get("dt_s", 0.02)), seed=int(data.get("seed", 0)),
                     controller=str(data.get("controller", "autopilot")),
-                    manoeuvres=list(data.get("manoeuvres", [])))
+                    manoeuvres=list(data.get("manoeuvres", [])),
+                    sea=str(data.get("sea", "orc")))

@@ -266,3 +266,23 @@ def test_polar_curve_never_overshoots_the_solved_points():
     f = polar_curve(np.array([140.0, 160.0, 180.0]), np.array([8.0, 9.0, 9.73]))
     assert float(f(180.0)) == pytest.approx(9.73)
     assert float(f(179.99)) <= 9.73
+
+
+@pytest.mark.slow
+def test_scenario_sea_key_and_the_flag_winning_over_it(tmp_path):
+    from yachtsim.sim.api import setup_scenario
+    from yachtsim.sim.scenario import load_scenario
+
+    text = (ROOT / "scenarios" / "tack.toml").read_text()
+    f = tmp_path / "flat.toml"
+    boat = str(YD41)
+    body = "\n".join(ln for ln in text.splitlines() if not ln.startswith("boat"))
+    f.write_text(f'boat = "{boat}"\nsea = "flat"\n' + body)
+    assert load_scenario(f).sea == "flat"
+    assert setup_scenario(f).sim.dyn.hydro_model.sea == "flat"
+    assert setup_scenario(f, sea="orc").sim.dyn.hydro_model.sea == "orc"  # the flag wins
+    bad = tmp_path / "bad.toml"
+    bad.write_text(f'boat = "{boat}"\nsea = "choppy"\n' + body)
+    with pytest.raises(UserError, match="sea"):
+        load_scenario(bad)
+    assert load_scenario(ROOT / "scenarios" / "tack.toml").sea == "orc"  # the default

@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from yachtsim.cli.common import add_sea_option
 from yachtsim.cli.shipped import boat_arg
 
 WHAT_HELP = ("keep-heading | keep-rudder | tack | gybe | twa:DEG (|DEG| on the current tack; "
@@ -94,6 +95,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--aws-error-kn", type=float, default=0.2, help="AWS sigma (default 0.2)")
     p.add_argument("--stw-error-kn", type=float, default=0.05, help="boat speed sigma (0.05)")
     p.add_argument("--heading-error-deg", type=float, default=1.0, help="heading sigma (1)")
+    add_sea_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -464,7 +466,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         from yachtsim.logs.mcap_writer import write_run
 
-        meta = {"replay": {"log": str(args.log),
+        meta = {"replay": {"log": str(args.log), "sea": args.sea or "orc",
                            "boat_file": bb.path if bb is not None else str(args.boat or ""),
                            "boat": bb.describe() if bb is not None else "",
                            "whatif": str(args.whatif if args.branch_at else "")}}
@@ -532,7 +534,7 @@ def _branch(args, track, est, targets, line_ll, gun):
             track, est, bb.boat, t0, args.whatif, baseline=args.baseline,
             duration_s=args.duration, dt_s=args.dt, course_deg=args.course,
             start_line_latlon=tuple(line_ll) if (line_ll and gun is not None) else None,
-            gun_s=gun, mark_latlon=mark, boat_length_m=bb.loa_m)
+            gun_s=gun, mark_latlon=mark, boat_length_m=bb.loa_m, sea=args.sea or "orc")
     except ReplayError as exc:
         raise UserError(str(exc)) from None
     ts = np.asarray(track.t_s, float)
@@ -549,7 +551,7 @@ def _branch(args, track, est, targets, line_ll, gun):
 
 
 def _branch_json(res, bb, track, args) -> dict[str, Any]:
-    out = {"t_s": res.t0_s, "whatif": res.whatif, "boat": bb.to_dict(),
+    out = {"t_s": res.t0_s, "whatif": res.whatif, "sea": args.sea or "orc", "boat": bb.to_dict(),
            "boat_file": bb.path, "initial": _edge_units(res.initial),
            "notes": bb.notes + res.notes, **res.comparison}
     if res.vs_baseline is not None:
@@ -574,7 +576,8 @@ def _opponent_branch(args, bb, track, opp, opp_est):
         if not (opp.t_s[0] <= t0o < opp.t_s[-1]):
             raise ReplayError("--branch-at is outside the opponent's log")
         ores = branch(opp, opp_est, bb.boat, t0o, args.opponent_whatif,
-                      duration_s=args.duration, dt_s=args.dt, boat_length_m=bb.loa_m)
+                      duration_s=args.duration, dt_s=args.dt, boat_length_m=bb.loa_m,
+                      sea=args.sea or "orc")
     except ReplayError as exc:
         raise UserError(str(exc)) from None
     od = dict(ores.track)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from yachtsim.cli.common import add_sea_option
 from yachtsim.cli.shipped import scenario_arg
 
 DEFAULT_MAX_STEPS = 10_000_000
@@ -52,6 +53,7 @@ def register(sub: Any) -> None:
                    help="ensemble size (default: the scenario's [ensemble] members, or 1)")
     p.add_argument("--no-log", action="store_true", help="write no log file")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    add_sea_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -204,7 +206,8 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{out_path}: -o must name an .mcap file")
         _note_stale_parts(out_path.parent if str(out_path.parent) else Path("."))
     rrd_path = check_output_path(args.rerun, args.force, inputs) if args.rerun else None
-    setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members)
+    setup = setup_scenario(scn, dt_s=args.dt, controller=args.controller, n=args.members,
+                           sea=args.sea)
     progress = _progress_printer(not args.json and sys.stderr.isatty(), setup.sim.dt_s)
     if args.spawn:
         from yachtsim.logs.rerun_view import has_display
@@ -259,6 +262,7 @@ def run(args: argparse.Namespace) -> int:
         obj: dict[str, Any] = {
             "scenario": str(scn.path), "name": scn.name, "boat": str(setup.boat.name),
             "members": n, "dt_s": setup.sim.dt_s,
+            "sea": str(getattr(setup.sim.dyn.hydro_model, "sea", "orc")),
             "gates": gate_ok, "gate_values": gate_values_json(result.gate_values),
             "passed": ok,
             "log": str(out_path) if out_path else None,
