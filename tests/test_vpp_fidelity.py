@@ -286,3 +286,20 @@ def test_scenario_sea_key_and_the_flag_winning_over_it(tmp_path):
     with pytest.raises(UserError, match="sea"):
         load_scenario(bad)
     assert load_scenario(ROOT / "scenarios" / "tack.toml").sea == "orc"  # the default
+
+
+@pytest.mark.slow
+def test_strong_wind_close_hauled_converges_or_says_why():
+    # YD-41 at 24 kn: TWA 39 has equilibria only in a narrow band of trims (FLAT at its
+    # minimum, REEF 0.55-1): the heavy starting trims must include that band. At TWA 30
+    # drag exceeds drive at every speed and trim: non-converged, with that reason.
+    from yachtsim.vpp.grids import solve_polar
+
+    from yachtsim.cli.polar import not_converged_lines
+
+    p = solve_polar(YD41, tws_kn=(24,), twa_deg=(30, 39))
+    assert p.converged.tolist() == [[False, True]]
+    assert p.status[0][0] == "no_equilibrium"
+    assert p.grid["flat"][0, 1] == pytest.approx(0.42, abs=0.01)  # flat before reef
+    line = not_converged_lines(p)[0]
+    assert "TWA 30 deg: no_equilibrium (drag exceeds drive at every speed" in line

@@ -31,8 +31,18 @@ from yachtsim.vpp.model import KIND_SPINNAKER, VPPModel, hull_speed_ms
 Arr = NDArray[np.float64]
 
 MODES = ("orc", "balanced")
-STATUS_NAMES = ("converged", "max_iter", "stalled", "invalid", "skipped", "unstable")
-CONVERGED, MAX_ITER, STALLED, INVALID, SKIPPED, UNSTABLE = 0, 1, 2, 3, 4, 5
+STATUS_NAMES = ("converged", "max_iter", "stalled", "invalid", "skipped", "unstable",
+                "no_equilibrium")
+CONVERGED, MAX_ITER, STALLED, INVALID, SKIPPED, UNSTABLE, NO_EQUILIBRIUM = 0, 1, 2, 3, 4, 5, 6
+STATUS_REASONS = {
+    "max_iter": "the Newton iteration did not settle in its iteration limit",
+    "stalled": "every step was clipped at a bound (e.g. it needs heel to windward)",
+    "invalid": "the forces were not finite",
+    "unstable": "only a statically unstable root (stalled low-speed or past the RM peak)",
+    "no_equilibrium": "drag exceeds drive at every speed and trim tried: too close to the "
+                      "wind for this wind speed",
+}
+"""Why a point did not converge, as the CLI prints it."""
 
 SPIN_HEEL_START_RAD = 19.5 * DEG
 """Heel at which the spinnaker heel penalty starts (it is 1 % of the weight at 21.5 deg)."""

@@ -22,6 +22,7 @@ from yachtsim.forces.constants import DEG, KNOT
 from yachtsim.forces.errors import UserError
 from yachtsim.vpp.equilibrium import (
     CONVERGED,
+    NO_EQUILIBRIUM,
     STATUS_NAMES,
     Equilibrium,
     heel_lee_rad,
@@ -314,11 +315,54 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
     per = {k: np.asarray(a, dtype=float).reshape(npts, nset) for k, a in per.items()}
     ob = per["objective"]
     best = np.where(np.any(np.isfinite(ob), axis=1), np.argmax(ob, axis=1), -1)
+    bad = np.flatnonzero(best < 0)
+    if bad.size:
+        rows = np.repeat(bad * nset, nset) + np.tile(np.arange(nset), bad.size)
+        none = no_equilibrium(eq, s[rows], tws[rows], np.abs(c[rows, 3]), lo[rows], hi[rows])
+        noeq = none.reshape(bad.size, nset).all(axis=1)
+        per["status"][bad[noeq]] = float(NO_EQUILIBRIUM)
+        stats["no_equilibrium"] = int(noeq.sum())
     names = tuple(model.sail_sets[i] for i in sets)
     return PointResults(sail_sets=names, tws_ms=tws_ms, objective_kind=kind, per_set=per,
                         best=best, x=x.reshape(npts, nset, -1), mode=mode,
                         residual_vec=np.asarray(sol.residual_rel).reshape(npts, nset, -1),
                         compute_s=time.process_time() - t0, stats=stats)
+
+
+def no_equilibrium(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, twa: Arr, lo: Arr,
+                   hi: Arr) -> NDArray[np.bool_]:
+    """True where no steady state can exist (orc view): for five trims from full power to
+    fully de-powered (FLAT and REEF at 0, 1/4 ... 1 of their ranges, crew to windward), at
+    every speed from 0.1 to 1.6 hull speeds the heel that balances the heeling moment
+    (first sign change on 0..75 deg; none: the boat is knocked down) leaves drag above
+    drive. Gives a non-converged point its reason (``no_equilibrium``); one model call per
+    trim for all P points."""
+    m = eq.model
+    v = np.linspace(0.1, 1.6, 12) * eq.v_scale
+    h = np.radians(np.linspace(0.0, 75.0, 21))
+    trims = [np.stack([hi[:, 0] - q * (hi[:, 0] - lo[:, 0]), hi[:, 1] - q * (hi[:, 1] - lo[:, 1]),
+                       hi[:, 2]], axis=1) for q in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    p = s.size
+    ok = np.zeros(p, dtype=bool)
+    shape = (p, v.size, h.size)
+
+    def rep(a: Arr) -> Arr:
+        return np.broadcast_to(a[:, None, None], shape).reshape(-1)
+
+    for tr in trims:
+        c = np.concatenate([tr, twa[:, None]], axis=1)
+        flat, reef = eq.trim(c, s)
+        vv = np.broadcast_to(v[None, :, None], shape).reshape(-1)
+        hh = np.broadcast_to(h[None, None, :], shape).reshape(-1)
+        t = m.orc(rep(s), rep(tws), rep(twa), vv, hh, rep(flat), rep(reef), rep(c[:, 2]))
+        r = (np.asarray(t.heeling_moment_Nm) - np.asarray(t.righting_moment_Nm)).reshape(shape)
+        surge = (np.asarray(t.drive_N) - np.asarray(t.drag_N)).reshape(shape)
+        cross = (r[..., :-1] > 0) & (r[..., 1:] <= 0)
+        first = np.argmax(cross, axis=2)
+        has = cross.any(axis=2)
+        sv = np.take_along_axis(surge, first[..., None], axis=2)[..., 0]
+        ok |= np.any(has & (sv > 0), axis=1)
+    return ~ok
 
 
 def solve_polar(boat: Any, tws_kn: Sequence[float] = DEFAULT_TWS_KN,

@@ -155,15 +155,20 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         if nf.size:
             heavy = []
             for dtwa in (0.0, 10.0 * DEG):  # free-TWA points also a wider angle
-                for rq in (0.5, 0.35, 0.2, 0.0):
+                # FLAT at its minimum with REEF from full to near its minimum: a strong
+                # wind close-hauled has its equilibria in a narrow band of these (YD-41,
+                # 24 kn, TWA 39 deg: FLAT 0.42-0.5 with REEF 0.55-1 only)
+                fpath = eq.path_fmin[s[nf]] if eq.path_fmin is not None else \
+                    np.full(nf.size, np.nan)
+                seq = ~free[nf, 1] & np.isfinite(fpath)
+                for rq in (1.0, 0.6, 0.35, 0.1):
                     ch = c[nf].copy()
                     ch[:, 0] = lo[nf, 0]
                     ch[:, 1] = np.maximum(lo[nf, 1], rq * (hi[nf, 1] - lo[nf, 1]) + lo[nf, 1])
                     # on the jib sets' de-powering sequence (REEF not free) the same reefs
                     # are positions on it below Flat_MIN (Equilibrium.trim)
-                    seq = ~free[nf, 1]
-                    ch[:, 0] = np.where(seq, lo[nf, 0] + rq * (hi[nf, 0] - lo[nf, 0]) * 0.5,
-                                        ch[:, 0])
+                    ch[:, 0] = np.where(seq, lo[nf, 0] + rq * (np.nan_to_num(fpath)
+                                                               - lo[nf, 0]), ch[:, 0])
                     ch[:, 2] = hi[nf, 2]
                     wide = free[nf, 3] & (kind[nf] == OBJ_VMG_UP)
                     ch[:, 3] = np.where(wide, np.clip(np.sign(ch[:, 3]) * (np.abs(ch[:, 3])

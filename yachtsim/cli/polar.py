@@ -95,12 +95,15 @@ def summary_line(p: Any) -> str:
 
 def not_converged_lines(p: Any) -> list[str]:
     """Every point that did not converge, with the solver's reason."""
+    from yachtsim.vpp.equilibrium import STATUS_REASONS
+
     out = []
     for i, t in enumerate(p.tws_kn):
         for j, a in enumerate(p.twa_deg):
             if not p.converged[i, j]:
-                out.append(f"not converged: TWS {t:g} kn, TWA {a:g} deg: {p.status[i][j]} "
-                           "(no sail set reached equilibrium)")
+                st = p.status[i][j]
+                why = STATUS_REASONS.get(st, "no sail set reached equilibrium")
+                out.append(f"not converged: TWS {t:g} kn, TWA {a:g} deg: {st} ({why})")
         for name, conv in (("beat", p.beat_converged), ("run", p.run_converged)):
             if not conv[i]:
                 out.append(f"not converged: TWS {t:g} kn, {name} optimum: no sail set reached "
