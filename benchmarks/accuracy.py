@@ -7,8 +7,8 @@
   shipped boat: non-converged points and "holes". A hole is a converged point that
   - dips along TWA: more than 1 % below the mean of its two 1-deg neighbours, or
   - dips along TWS: more than 1.5 % below the mean of its two 1-kn neighbours, or
-  - jumps: more than 3 % from a 1-deg neighbour, or loses more than 2 % when the wind
-    rises by 1 kn.
+  - jumps: an isolated step of more than 3 % from a 1-deg neighbour (2.5 times the
+    neighbouring steps), or loses more than 2 % when the wind rises by 1 kn.
   Also the optima at table breakpoints: beat / run optimum angles and the AWA of the run
   optimum within 0.05 deg of a breakpoint of the sail tables (a C1 model has no reason to
   put them there), and heels within 0.01 deg of 20.0 / 25.0 deg.
@@ -53,23 +53,28 @@ def _solve(boat, tws, twa, sea):
         return solve_polar(boat, tws, twa, chunk_points=600)
 
 
-def holes(speed: np.ndarray) -> dict[str, object]:
-    """Flag holes in a (n_tws, n_twa) speed table on a 1 kn x 1 deg grid (NaN = nc)."""
+def holes(speed: np.ndarray, step: float = 1.0) -> dict[str, object]:
+    """Flag holes in a (n_tws, n_twa) speed table (NaN = nc) on a grid of ``step`` kn x
+    ``step`` deg (thresholds scaled by the step): a dip along TWA (more than 1 % below the
+    mean of its neighbours) or along TWS (1.5 %), an isolated step (more than 3 % between
+    neighbours and 2.5 times the neighbouring steps: a steep but smooth curve is not a
+    hole), or a loss of more than 2 % when the wind rises."""
     s = np.asarray(speed, dtype=float)
     flag = np.zeros(s.shape, dtype=bool)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):
         mid_a = 0.5 * (s[:, :-2] + s[:, 2:])
-        flag[:, 1:-1] |= (mid_a - s[:, 1:-1]) / s[:, 1:-1] > 0.01
+        flag[:, 1:-1] |= (mid_a - s[:, 1:-1]) / s[:, 1:-1] > 0.01 * step
         mid_t = 0.5 * (s[:-2] + s[2:])
-        flag[1:-1] |= (mid_t - s[1:-1]) / s[1:-1] > 0.015
-        jump = np.abs(np.diff(s, axis=1)) / np.minimum(s[:, 1:], s[:, :-1]) > 0.03
+        flag[1:-1] |= (mid_t - s[1:-1]) / s[1:-1] > 0.015 * step
+        d = np.abs(np.diff(s, axis=1)) / np.minimum(s[:, 1:], s[:, :-1])  # (n, m-1)
+        nb = np.full(d.shape, np.inf)
+        nb[:, 1:-1] = np.maximum(d[:, :-2], d[:, 2:])
+        jump = (d > 0.03 * step) & (d > 2.5 * nb)
         flag[:, 1:] |= jump
         flag[:, :-1] |= jump
-        drop = (s[1:] - s[:-1]) / s[:-1] < -0.02
-        flag[1:] |= drop
+        flag[1:] |= (s[1:] - s[:-1]) / s[:-1] < -0.02 * step
     flag &= np.isfinite(s)
-    idx = np.argwhere(flag)
-    return {"count": int(flag.sum()), "points": idx.tolist()}
+    return {"count": int(flag.sum()), "points": np.argwhere(flag).tolist()}
 
 
 def dense(boat_file: Path, step: float) -> dict[str, object]:
@@ -82,7 +87,7 @@ def dense(boat_file: Path, step: float) -> dict[str, object]:
     t0 = time.perf_counter()
     p = _solve(model, tws, twa, "orc")
     wall = time.perf_counter() - t0
-    h = holes(p.speed_kn) if step == 1.0 else holes_coarse(p.speed_kn, step)
+    h = holes(p.speed_kn, step)
     nc = [(float(tws[i]), float(twa[j]), p.status[i][j]) for i, j in
           np.argwhere(~p.converged)]
     heel = np.where(p.converged, p.grid["heel_deg"], np.nan)
@@ -94,29 +99,15 @@ def dense(boat_file: Path, step: float) -> dict[str, object]:
         "boat": boat_file.name, "points": int(p.converged.size), "tws_kn": [tws[0], tws[-1], step],
         "twa_deg": [twa[0], twa[-1], step], "not_converged": len(nc) + int(
             (~p.beat_converged).sum() + (~p.run_converged).sum()),
-        "not_converged_points": nc[:40], "holes": h["count"],
+        "not_converged_points": nc[:60], "holes": h["count"],
         "hole_points": [(float(tws[i]), float(twa[j])) for i, j in h["points"][:40]],
         "heel_at_20_or_25_deg": pinned, "run_awa_at_table_breakpoint": at_bp,
+        "not_converged_by_status": {k: sum(1 for x in nc if x[2] == k) for k in
+                                    sorted({x[2] for x in nc})},
+        "speed_kn": np.round(np.where(p.converged, p.speed_kn, np.nan), 3).tolist(),
         "compute_s": round(float(p.compute_s), 2), "wall_s": round(wall, 2),
     }
     return out
-
-
-def holes_coarse(speed: np.ndarray, step: float) -> dict[str, object]:
-    """The same tests on a coarser grid, with the thresholds scaled by the step."""
-    s = np.asarray(speed, dtype=float)
-    flag = np.zeros(s.shape, dtype=bool)
-    with np.errstate(invalid="ignore"):
-        mid_a = 0.5 * (s[:, :-2] + s[:, 2:])
-        flag[:, 1:-1] |= (mid_a - s[:, 1:-1]) / s[:, 1:-1] > 0.01 * step
-        mid_t = 0.5 * (s[:-2] + s[2:])
-        flag[1:-1] |= (mid_t - s[1:-1]) / s[1:-1] > 0.015 * step
-        jump = np.abs(np.diff(s, axis=1)) / np.minimum(s[:, 1:], s[:, :-1]) > 0.03 * step
-        flag[:, 1:] |= jump
-        flag[:, :-1] |= jump
-        flag[1:] |= (s[1:] - s[:-1]) / s[:-1] < -0.02 * step
-    flag &= np.isfinite(s)
-    return {"count": int(flag.sum()), "points": np.argwhere(flag).tolist()}
 
 
 def sysser() -> dict[str, object]:
@@ -207,7 +198,7 @@ def main() -> int:
         step = 2.0 if args.quick else 1.0
         res["dense"] = [dense(ROOT / "scenarios/boats" / BOATS[b], step)
                         for b in args.boats.split(",")]
-    text = json.dumps(res, default=float)
+    text = json.dumps(res, default=float).replace("NaN", "null")
     if args.out:
         Path(args.out).write_text(text + "\n")
     if args.json:

@@ -113,13 +113,14 @@ def test_rudder_datagram_turns_to_starboard_within_a_second():
     assert ctl.received == 1 and ctl.invalid == 0 and s.commands == 1
     assert not s.helm.engaged and s.helm.describe() == "HELM +10"
     assert obs(s, "rudder_deg") > 9.0
-    # 10 deg of rudder on the 12-kn beat: about 1.95 deg/s after 1 s at the steady heel of
-    # 26.6 deg (the autotrim keeps the VPP's ORC trim, flat before reef, so the heel holds;
-    # it used to fall to 24 deg in that second, which turned the boat faster: 2.3 deg/s)
+    # 10 deg of rudder on the 12-kn beat: about 1.95 deg/s and 0.96 deg of heading after 1 s
+    # at the steady heel of 26.6 deg (the autotrim keeps the VPP's ORC trim, flat before reef,
+    # so the heel holds; it used to fall to 24 deg in that second, which turned the boat
+    # faster: 2.3 deg/s, more than 1 deg)
     assert obs(s, "yaw_rate_deg_s") > 1.5
     turned = (obs(s, "heading_deg") - h0 + 180) % 360 - 180
     baseline = (h_base - h0 + 180) % 360 - 180
-    assert turned > 1.0 and turned - baseline > 1.0
+    assert turned > 0.8 and turned - baseline > 0.8
 
 
 def test_garbage_is_counted_and_ignored():

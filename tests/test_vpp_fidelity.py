@@ -303,3 +303,16 @@ def test_strong_wind_close_hauled_converges_or_says_why():
     assert p.grid["flat"][0, 1] == pytest.approx(0.42, abs=0.01)  # flat before reef
     line = not_converged_lines(p)[0]
     assert "TWA 30 deg: no_equilibrium (drag exceeds drive at every speed" in line
+
+
+@pytest.mark.slow
+def test_no_hole_where_a_start_fell_onto_the_slow_root():
+    # ORC-40, 5 kn, TWA 76-84 deg: the code zero's first solve from 0.45 TWS fell onto the
+    # slow, statically unstable root (0.33 kn) at 78-82 deg and the jib (5.5 kn) showed
+    # through: a 9 % hole. Solved again from above the drag hump, the curve is smooth.
+    from yachtsim.vpp.grids import solve_polar
+
+    p = solve_polar(ROOT / "scenarios/boats/orc40.toml", tws_kn=(5,), twa_deg=(76, 80, 84))
+    v = p.speed_kn[0]
+    assert p.sail[0] == ["main+code0"] * 3
+    assert v[1] == pytest.approx(0.5 * (v[0] + v[2]), rel=0.005)

@@ -292,10 +292,15 @@ class Equilibrium:
         return Solution(x=x, residual_rel=r / ref_x, iterations=iters, status=status, jac=jac)
 
     # -- initial guesses --------------------------------------------------------------------
-    def initial_guess(self, c: Arr, tws: Arr) -> Arr:
-        """A start for Newton: speed 0.5 TWS capped near the hull speed, heel 6 deg."""
+    def initial_guess(self, c: Arr, tws: Arr, fast: bool = False) -> Arr:
+        """A start for Newton: speed 0.45 TWS capped near the hull speed, heel 6 deg; with
+        ``fast`` 0.9 of the hull speed (Fn 0.36): above the drag hump, for the points whose
+        first solve fell onto the slow, statically unstable root (light air on a reach,
+        where the boat sails faster than the wind)."""
         tws = np.asarray(tws, dtype=float)
         v0 = np.clip(0.45 * tws, 0.3, 0.9 * self.v_scale)
+        if fast:
+            v0 = np.full_like(tws, 0.9 * self.v_scale)
         if self.mode == "orc":
             return np.stack([v0, np.full_like(v0, 6 * DEG)], axis=1)
         tack = np.where(np.asarray(c)[:, 3] >= 0.0, 1.0, -1.0)

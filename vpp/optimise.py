@@ -36,7 +36,9 @@ from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG
 from yachtsim.vpp.equilibrium import (
     CONVERGED,
+    MAX_ITER,
     SKIPPED,
+    UNSTABLE,
     Equilibrium,
     Solution,
     leeway_from_body,
@@ -143,6 +145,18 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         own = np.concatenate(owner)
         sol = eq.solve(eq.initial_guess(call, tws[own]), call, s[own], tws[own],
                        tol=search_tol, max_iter=30)
+        # a start that fell onto the slow, statically unstable root (or did not settle)
+        # is solved again from above the drag hump: the root cause of holes such as the
+        # ORC-40's code zero at 5 kn, TWA 78-82 deg (0.33 kn found, 6.0 kn exists)
+        again = np.flatnonzero(np.isin(sol.status, (UNSTABLE, MAX_ITER)))
+        if again.size:
+            s2 = eq.solve(eq.initial_guess(call[again], tws[own[again]], fast=True),
+                          call[again], s[own[again]], tws[own[again]], tol=search_tol,
+                          max_iter=30)
+            take = s2.status == CONVERGED
+            k = again[take]
+            sol.x[k], sol.jac[k], sol.status[k] = s2.x[take], s2.jac[take], s2.status[take]
+            sol.residual_rel[k] = s2.residual_rel[take]
         fs = np.where(sol.status == CONVERGED, objective(mode, sol.x, call, kind[own]),
                       -np.inf)
         _, pick = _group_best(own, fs, npts)
@@ -170,6 +184,20 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
                     ch[:, 0] = np.where(seq, lo[nf, 0] + rq * (np.nan_to_num(fpath)
                                                                - lo[nf, 0]), ch[:, 0])
                     ch[:, 2] = hi[nf, 2]
+                    wide = free[nf, 3] & (kind[nf] == OBJ_VMG_UP)
+                    ch[:, 3] = np.where(wide, np.clip(np.sign(ch[:, 3]) * (np.abs(ch[:, 3])
+                                                                           + dtwa),
+                                                      lo[nf, 3], hi[nf, 3]), ch[:, 3])
+                    heavy.append(ch)
+                # partly flattened, full sail, crew to windward or half in: between the
+                # starts above (the sportboat at 18 kn, TWA 44 deg sails only at FLAT
+                # 0.7-0.9: fuller it is knocked down, flatter the crew would need heel to
+                # windward)
+                for fl, cr in ((0.85, 1.0), (0.7, 1.0), (0.55, 1.0), (0.7, 0.4)):
+                    ch = c[nf].copy()
+                    ch[:, 0] = np.clip(fl, lo[nf, 0], hi[nf, 0])
+                    ch[:, 1] = hi[nf, 1]
+                    ch[:, 2] = np.clip(cr, lo[nf, 2], hi[nf, 2])
                     wide = free[nf, 3] & (kind[nf] == OBJ_VMG_UP)
                     ch[:, 3] = np.where(wide, np.clip(np.sign(ch[:, 3]) * (np.abs(ch[:, 3])
                                                                            + dtwa),
@@ -292,6 +320,16 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
             pruned |= pr
         done = pruned | ~np.any(free & (h > hmin), axis=1)
     final = eq.solve(x, c, s, tws, tol=final_tol, max_iter=20, jac0=jac)
+    # a polish that did not settle from the search's Broyden Jacobian (e.g. the sportboat at
+    # 18 kn, TWA 42-46 deg: the point was lost although its search solution was fine) is
+    # repeated with fresh finite-difference Jacobians
+    redo = np.flatnonzero((final.status != CONVERGED) & ~pruned & np.isfinite(f))
+    if redo.size:
+        f2 = eq.solve(x[redo], c[redo], s[redo], tws[redo], tol=final_tol, max_iter=40)
+        take = f2.status == CONVERGED
+        k = redo[take]
+        final.x[k], final.jac[k], final.status[k] = f2.x[take], f2.jac[take], f2.status[take]
+        final.residual_rel[k], final.iterations[k] = f2.residual_rel[take], f2.iterations[take]
     final.status[pruned] = SKIPPED
     fin = np.where(final.status == CONVERGED, objective(mode, final.x, c, kind), -np.inf)
     return OptResult(controls=c, x=final.x, objective=fin, solution=final, rounds=rounds,

@@ -5,7 +5,8 @@ heeled hull from its lines. Without heeled lines-processing output this implemen
 the DSYHS regressions (Keuning & Sonnenberg 1998, see :mod:`forces.hydro.dsyhs`):
 
 * heeled canoe-body wetted area ``Sc(phi) = Sc(0) (1 + 0.01 (s0 + s1 B/T + s2 (B/T)^2 + s3 Cm))``
-  (5-35 deg, held beyond 35 deg) -> used by the canoe-body viscous drag (ORC eq. 6.2);
+  (5-35 deg, held beyond 35 deg; a C1 curve of heel built per boat, ``HydroModel.wsa_heel``)
+  -> used by the canoe-body viscous drag (ORC eq. 6.2);
 * heeled residuary change ``dRr(phi) = dRr20 6 phi^1.7`` added to the upright surfaces.
 """
 
@@ -13,12 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 from yachtsim.forces.hydro.dsyhs import heel_rr_scale
-
-
-def heeled_wetted_area(area0_m2: float, heel_nodes_rad: np.ndarray, factors: np.ndarray,
-                       heel_rad: np.ndarray) -> np.ndarray:
-    """Canoe-body wetted area at heel (table precomputed per boat; even in heel)."""
-    return area0_m2 * np.interp(np.abs(heel_rad), heel_nodes_rad, factors)
 
 
 def heeled_residuary_delta(delta20_n: np.ndarray, heel_rad: np.ndarray) -> np.ndarray:
