@@ -316,3 +316,17 @@ def test_no_hole_where_a_start_fell_onto_the_slow_root():
     v = p.speed_kn[0]
     assert p.sail[0] == ["main+code0"] * 3
     assert v[1] == pytest.approx(0.5 * (v[0] + v[2]), rel=0.005)
+
+
+@pytest.mark.slow
+def test_spinnaker_heel_limit_and_no_search_freeze():
+    # YD-41 at 25 kn, TWA 138 deg under the asymmetric: the search used to freeze at FLAT 1
+    # (21.9 deg, 15.1 kn; its candidates did not settle in 8 Broyden steps) while FLAT 0.9
+    # gives 16.0 kn; the neighbours in TWS bracket it now, and the heel stays near the
+    # ORC limit of about 21.5 deg (ORC 5.2.3)
+    from yachtsim.vpp.grids import solve_polar
+
+    p = solve_polar(YD41, tws_kn=(24, 25, 26), twa_deg=(138,))
+    v = p.speed_kn[:, 0]
+    assert v[0] < v[1] < v[2]
+    assert np.all(p.grid["heel_deg"][:, 0] < 21.5)

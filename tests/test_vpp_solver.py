@@ -118,10 +118,11 @@ def test_spinnaker_soft_heel_limit(polar):
     spin = np.array([[s == "main+asym" for s in row] for row in polar.sail])
     assert spin.any()
     assert np.all(polar.grid["heel_deg"][spin] < 23.0)
-    # 19.5 deg start, 1 % of the weight at 21.5 deg
+    # 20.5 deg start, 1 % of the weight at 21.5 deg, 8 % at 22.5 deg
     w = 6500 * 9.80665
     assert spinnaker_heel_penalty_N(21.5 * DEG, 6500) == pytest.approx(0.01 * w)
-    assert spinnaker_heel_penalty_N(19.0 * DEG, 6500) == 0.0
+    assert spinnaker_heel_penalty_N(22.5 * DEG, 6500) == pytest.approx(0.08 * w)
+    assert spinnaker_heel_penalty_N(20.5 * DEG, 6500) == 0.0
 
 
 def test_balanced_mode_and_mirror_symmetry():

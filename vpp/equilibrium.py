@@ -44,18 +44,23 @@ STATUS_REASONS = {
 }
 """Why a point did not converge, as the CLI prints it."""
 
-SPIN_HEEL_START_RAD = 19.5 * DEG
+SPIN_HEEL_START_RAD = 20.5 * DEG
 """Heel at which the spinnaker heel penalty starts (it is 1 % of the weight at 21.5 deg)."""
+SPIN_HEEL_WIDTH_RAD = 1.0 * DEG
 
 
 def spinnaker_heel_penalty_N(heel_rad: Arr, displacement_kg: float) -> Arr:
     """Soft heel limit under spinnaker (ORC 5.2.3, about 21.5 deg): a resistance
 
-    D = 0.01 W ((phi - 19.5 deg) / 2 deg)^3 for phi > 19.5 deg (0 below), W the weight:
-    1 % of the weight at 21.5 deg, 8 % at 23.5 deg, so the optimiser de-powers the spinnaker
-    rather than heel further. The form and constants are ours (the doc gives no formula).
+    D = 0.01 W ((phi - 20.5 deg) / 1 deg)^3 for phi > 20.5 deg (0 below), W the weight:
+    1 % of the weight at 21.5 deg, 8 % at 22.5 deg, so the optimiser de-powers the spinnaker
+    rather than heel further. The form and constants are ours (the doc gives none). It used
+    to start at 19.5 deg with a 2-deg width: the boat then sailed at 20.5-21.3 deg paying up
+    to 0.7 % of its weight in penalty drag, so in a rising wind its spinnaker speed FELL
+    (YD-41, TWA 130 deg, 24 -> 25 kn: -2.7 %), a hole the dense grid showed.
     """
-    d = np.maximum(np.asarray(heel_rad, dtype=float) - SPIN_HEEL_START_RAD, 0.0) / (2.0 * DEG)
+    d = np.maximum(np.asarray(heel_rad, dtype=float) - SPIN_HEEL_START_RAD, 0.0) \
+        / SPIN_HEEL_WIDTH_RAD
     return 0.01 * displacement_kg * G * d**3
 
 

@@ -272,6 +272,18 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         xpred = np.clip(xpred, eq.lo, eq.hi)
         cs = eq.solve(xpred, cc, s[pidx], tws[pidx], tol=search_tol, max_iter=cand_iter,
                       jac0=jac[pidx])
+        # a candidate that did not settle from the centre's Broyden Jacobian in cand_iter
+        # steps is not infeasible: solve it again with fresh Jacobians (a stiff residual such
+        # as the spinnaker heel limit otherwise freezes the search: YD-41 at 25 kn, TWA
+        # 138 deg stayed at FLAT 1, 21.9 deg and 15.1 kn where FLAT 0.9 gives 16.0 kn)
+        again = np.flatnonzero(cs.status == MAX_ITER)
+        if again.size:
+            c2 = eq.solve(cs.x[again], cc[again], s[pidx[again]], tws[pidx[again]],
+                          tol=search_tol, max_iter=2 * cand_iter)
+            ok2 = c2.status == CONVERGED
+            k = again[ok2]
+            cs.x[k], cs.jac[k], cs.status[k] = c2.x[ok2], c2.jac[ok2], c2.status[ok2]
+            cs.residual_rel[k] = c2.residual_rel[ok2]
         fc = np.where(cs.status == CONVERGED, objective(mode, cs.x, cc, kind[pidx]), -np.inf)
         ax0 = (tg >= 0) & (tg < 100) & (cs.status == CONVERGED)
         if np.any(ax0):
