@@ -300,7 +300,10 @@ def test_strong_wind_close_hauled_converges_or_says_why():
     p = solve_polar(YD41, tws_kn=(24,), twa_deg=(30, 39))
     assert p.converged.tolist() == [[False, True]]
     assert p.status[0][0] == "no_equilibrium"
-    assert p.grid["flat"][0, 1] == pytest.approx(0.42, abs=0.01)  # flat before reef
+    # flat before reef (ORC 5.1.3): heavily flattened, and the reef only once FLAT is at
+    # its minimum (0.42 Flat8)
+    f, r = p.grid["flat"][0, 1], p.grid["reef"][0, 1]
+    assert f < 0.5 and (r > 0.999 or f == pytest.approx(0.42 * p.meta["solver"]["flat8"]))
     line = not_converged_lines(p)[0]
     assert "TWA 30 deg: no_equilibrium (drag exceeds drive at every speed" in line
 
@@ -330,3 +333,22 @@ def test_spinnaker_heel_limit_and_no_search_freeze():
     v = p.speed_kn[:, 0]
     assert v[0] < v[1] < v[2]
     assert np.all(p.grid["heel_deg"][:, 0] < 21.5)
+
+
+@pytest.mark.slow
+def test_optima_do_not_cluster_at_table_breakpoints():
+    # With linear tables the YD-41's run optimum sat at AWA 115.0 deg (a SPI_BETA breakpoint)
+    # at 12-20 kn, and beat heels at exactly 20.0 / 25.0 deg (the GZ and heel-factor points),
+    # and FLAT at 0.90 / 0.95 (f_cdmult's). On a small grid none of them sticks there now.
+    from yachtsim.forces.aero.coefficients import SPI_BETA
+    from yachtsim.forces.aero.collective import FLAT_TABLE
+    from yachtsim.vpp.grids import solve_polar
+
+    p = solve_polar(YD41, tws_kn=(10, 12, 14, 16, 18, 20), twa_deg=(60, 90, 120))
+    awa = np.abs(p.run["awa_deg"])
+    assert np.min(np.abs(awa[:, None] - np.array(SPI_BETA, float)[None]), axis=1).min() > 0.05
+    heels = np.r_[p.beat["heel_deg"], p.grid["heel_deg"].ravel()]
+    assert np.min(np.abs(heels[:, None] - np.array([10.0, 20.0, 25.0])[None])) > 0.01
+    flats = np.r_[p.beat["flat"], p.grid["flat"].ravel()]
+    inner = flats[flats < 0.999]  # FLAT = 1 is the bound, not a breakpoint
+    assert np.min(np.abs(inner[:, None] - FLAT_TABLE[None, :-1])) > 1e-3
