@@ -38,7 +38,6 @@ from yachtsim.vpp.equilibrium import (
     CONVERGED,
     MAX_ITER,
     SKIPPED,
-    UNSTABLE,
     Equilibrium,
     Solution,
     leeway_from_body,
@@ -145,18 +144,6 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         own = np.concatenate(owner)
         sol = eq.solve(eq.initial_guess(call, tws[own]), call, s[own], tws[own],
                        tol=search_tol, max_iter=30)
-        # a start that fell onto the slow, statically unstable root (or did not settle)
-        # is solved again from above the drag hump: the root cause of holes such as the
-        # ORC-40's code zero at 5 kn, TWA 78-82 deg (0.33 kn found, 6.0 kn exists)
-        again = np.flatnonzero(np.isin(sol.status, (UNSTABLE, MAX_ITER)))
-        if again.size:
-            s2 = eq.solve(eq.initial_guess(call[again], tws[own[again]], fast=True),
-                          call[again], s[own[again]], tws[own[again]], tol=search_tol,
-                          max_iter=30)
-            take = s2.status == CONVERGED
-            k = again[take]
-            sol.x[k], sol.jac[k], sol.status[k] = s2.x[take], s2.jac[take], s2.status[take]
-            sol.residual_rel[k] = s2.residual_rel[take]
         fs = np.where(sol.status == CONVERGED, objective(mode, sol.x, call, kind[own]),
                       -np.inf)
         _, pick = _group_best(own, fs, npts)
@@ -167,7 +154,11 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         # beat the windage: no equilibrium either), beats also 10 deg wider
         nf = np.flatnonzero(~np.isfinite(f))
         if nf.size:
-            heavy = []
+            # first, the same starting trims again from above the drag hump: a start that
+            # fell onto the slow, statically unstable root is the root cause of holes such
+            # as the ORC-40's code zero at 5 kn, TWA 78-82 deg (0.33 kn found, 6.0 exists)
+            heavy = [tr[nf] for tr in trims]
+            n_fast = len(heavy)
             for dtwa in (0.0, 10.0 * DEG):  # free-TWA points also a wider angle
                 # FLAT at its minimum with REEF from full to near its minimum: a strong
                 # wind close-hauled has its equilibria in a narrow band of these (YD-41,
@@ -205,8 +196,11 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
                     heavy.append(ch)
             ch = np.concatenate(heavy)
             nn = len(heavy)
-            sh = eq.solve(eq.initial_guess(ch, np.tile(tws[nf], nn)), ch, np.tile(s[nf], nn),
-                          np.tile(tws[nf], nn), tol=search_tol, max_iter=30)
+            tw = np.tile(tws[nf], nn)
+            xg = eq.initial_guess(ch, tw)
+            nfast = n_fast * nf.size
+            xg[:nfast] = eq.initial_guess(ch[:nfast], tw[:nfast], fast=True)
+            sh = eq.solve(xg, ch, np.tile(s[nf], nn), tw, tol=search_tol, max_iter=30)
             fh = np.where(sh.status == CONVERGED,
                           objective(mode, sh.x, ch, np.tile(kind[nf], nn)), -np.inf)
             ph = np.argmax(fh.reshape(nn, nf.size), axis=0) * nf.size + np.arange(nf.size)
@@ -276,7 +270,14 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         # steps is not infeasible: solve it again with fresh Jacobians (a stiff residual such
         # as the spinnaker heel limit otherwise freezes the search: YD-41 at 25 kn, TWA
         # 138 deg stayed at FLAT 1, 21.9 deg and 15.1 kn where FLAT 0.9 gives 16.0 kn)
-        again = np.flatnonzero(cs.status == MAX_ITER)
+        # (only for the points whose converged candidates do not improve on the centre:
+        # elsewhere the search moves anyway)
+        fc0 = np.where(cs.status == CONVERGED, objective(mode, cs.x, cc, kind[pidx]), -np.inf)
+        best0, _ = _group_best(pidx, fc0, npts)
+        stuck = ~(best0 > f + IMPROVE_REL * np.abs(np.where(np.isfinite(f), f, 0.0)))
+        # (and only in the first rounds, while the steps are large: a search that froze
+        # there never moves; later a failed candidate just halves the step)
+        again = np.flatnonzero((cs.status == MAX_ITER) & stuck[pidx] & (rounds[pidx] <= 3))
         if again.size:
             c2 = eq.solve(cs.x[again], cc[again], s[pidx[again]], tws[pidx[again]],
                           tol=search_tol, max_iter=2 * cand_iter)
