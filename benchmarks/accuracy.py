@@ -60,21 +60,26 @@ def holes(speed: np.ndarray, step: float = 1.0) -> dict[str, object]:
     neighbours and 2.5 times the neighbouring steps: a steep but smooth curve is not a
     hole), or a loss of more than 2 % when the wind rises."""
     s = np.asarray(speed, dtype=float)
-    flag = np.zeros(s.shape, dtype=bool)
+    kinds = {k: np.zeros(s.shape, dtype=bool) for k in ("dip_twa", "dip_tws", "step",
+                                                        "falls_with_wind")}
     with np.errstate(invalid="ignore", divide="ignore"):
         mid_a = 0.5 * (s[:, :-2] + s[:, 2:])
-        flag[:, 1:-1] |= (mid_a - s[:, 1:-1]) / s[:, 1:-1] > 0.01 * step
+        kinds["dip_twa"][:, 1:-1] = (mid_a - s[:, 1:-1]) / s[:, 1:-1] > 0.01 * step
         mid_t = 0.5 * (s[:-2] + s[2:])
-        flag[1:-1] |= (mid_t - s[1:-1]) / s[1:-1] > 0.015 * step
+        kinds["dip_tws"][1:-1] = (mid_t - s[1:-1]) / s[1:-1] > 0.015 * step
         d = np.abs(np.diff(s, axis=1)) / np.minimum(s[:, 1:], s[:, :-1])  # (n, m-1)
         nb = np.full(d.shape, np.inf)
         nb[:, 1:-1] = np.maximum(d[:, :-2], d[:, 2:])
         jump = (d > 0.03 * step) & (d > 2.5 * nb)
-        flag[:, 1:] |= jump
-        flag[:, :-1] |= jump
-        flag[1:] |= (s[1:] - s[:-1]) / s[:-1] < -0.02 * step
-    flag &= np.isfinite(s)
-    return {"count": int(flag.sum()), "points": np.argwhere(flag).tolist()}
+        kinds["step"][:, 1:] |= jump
+        kinds["step"][:, :-1] |= jump
+        kinds["falls_with_wind"][1:] = (s[1:] - s[:-1]) / s[:-1] < -0.02 * step
+    flag = np.zeros(s.shape, dtype=bool)
+    for k in kinds:
+        kinds[k] &= np.isfinite(s)
+        flag |= kinds[k]
+    return {"count": int(flag.sum()), "points": np.argwhere(flag).tolist(),
+            "by_kind": {k: int(v.sum()) for k, v in kinds.items()}}
 
 
 def dense(boat_file: Path, step: float) -> dict[str, object]:
@@ -99,7 +104,7 @@ def dense(boat_file: Path, step: float) -> dict[str, object]:
         "boat": boat_file.name, "points": int(p.converged.size), "tws_kn": [tws[0], tws[-1], step],
         "twa_deg": [twa[0], twa[-1], step], "not_converged": len(nc) + int(
             (~p.beat_converged).sum() + (~p.run_converged).sum()),
-        "not_converged_points": nc[:60], "holes": h["count"],
+        "not_converged_points": nc[:60], "holes": h["count"], "holes_by_kind": h["by_kind"],
         "hole_points": [(float(tws[i]), float(twa[j])) for i, j in h["points"][:40]],
         "heel_at_20_or_25_deg": pinned, "run_awa_at_table_breakpoint": at_bp,
         "not_converged_by_status": {k: sum(1 for x in nc if x[2] == k) for k in
