@@ -40,7 +40,7 @@ def default_specs(boat: Boat) -> dict[str, ActuatorSpec]:
     return {
         "rudder": ActuatorSpec(-rmax, rmax, rrate, rlag),
         "tab": ActuatorSpec(-tmax, tmax, 10.0 * DEG, 0.2),
-        "flat": ActuatorSpec(0.1, 1.0, 0.25, 0.5),
+        "flat": ActuatorSpec(0.1, 1.0, 0.1, 0.5),
         "reef": ActuatorSpec(0.0, 1.0, 0.1, 0.5),
         "crew": ActuatorSpec(-1.0, 1.0, 0.4, 0.5),
         "sheet": ActuatorSpec(0.0, 1.0, 0.5, 0.2),

@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -18,7 +18,12 @@ from yachtsim.forces.constants import DEG, KNOT
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.wind import WindField, WindShift, wrap_angle
 from yachtsim.sim.autopilot import AutopilotGains
-from yachtsim.sim.autotrim import TrimTable, default_table, trim_table_from_points
+from yachtsim.sim.autotrim import (
+    TrimTable,
+    default_table,
+    trim_row_from_points,
+    trim_table_from_rows,
+)
 from yachtsim.sim.dynamics import Dynamics, DynOptions, Env, build_dynamics
 from yachtsim.sim.manoeuvres import Event
 from yachtsim.sim.scenario import Scenario, load_scenario
@@ -151,26 +156,61 @@ def _vpp_steady(boat: Boat, tws_ms: float, twa: NDArray, sail_set: Any,
     return _VppBatch(**cols)
 
 
-def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False, sea: str = "orc") -> float:
-    """Optimum VMG TWA (rad, positive) from the VPP polar, 42/150 deg without a VPP."""
-    key = ("beat", boat, round(tws_ms, 9), downwind, sea)
+def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False,
+               sail_set: int | None = None, sea: str = "orc") -> float:
+    """Optimum VMG TWA (rad, positive, from the HEADING) of the model the simulator
+    integrates: the VPP's ``balanced`` optimum (VMG along the water track, leeway counted) of
+    ``sail_set`` (None: the best set) in sea state ``sea``; 42/150 deg without a VPP. The
+    optimum's own steady state is kept for both tacks, so a scenario started at "beat" starts
+    from it (a fixed-TWA solve of the same point may not converge when pinched)."""
+    key = ("beat", boat, round(tws_ms, 9), downwind, sail_set, sea)
     if key not in _VPP_CACHE:
         ang = (150.0 if downwind else 42.0) * DEG
         bf = vpp_forces(boat, sea)
         if bf is not None:
             try:
-                from yachtsim.vpp.grids import solve_polar
+                from yachtsim.vpp.grids import BEAT_START_DEG, RUN_START_DEG
+                from yachtsim.vpp.grids import steady_state as vpp_steady
 
-                grid = tuple(range(130, 181, 2)) if downwind else tuple(range(30, 61, 1))
-                p = solve_polar(bf, tws_kn=(tws_ms / KNOT,), twa_deg=grid, mode="orc")
-                d = p.run if downwind else p.beat
-                val = float(np.asarray(d["angle_deg"]).reshape(-1)[0])
-                if math.isfinite(val):
-                    ang = val * DEG
+                start = (RUN_START_DEG if downwind else BEAT_START_DEG) * DEG
+                ss = vpp_steady(bf, tws_ms, start, mode="balanced", sail_set=sail_set,
+                                objective="vmg_down" if downwind else "vmg_up")
+                if not (ss.converged and math.isfinite(ss.twa_rad)):
+                    ang = _best_vmg_on_grid(bf, tws_ms, downwind, sail_set, ang)
+                elif math.isfinite(ss.twa_rad):
+                    ang = abs(ss.twa_rad)
+                    for sg in (1.0, -1.0):
+                        m = replace(ss, twa_rad=sg * ang, v_ms=sg * ss.v_ms,
+                                    phi_rad=sg * ss.phi_rad, rudder_rad=sg * ss.rudder_rad,
+                                    awa_rad=sg * abs(ss.awa_rad))
+                        for sset in {sail_set, ss.sail_set}:
+                            _VPP_CACHE[("steady", boat, round(tws_ms, 9), round(sg * ang, 9),
+                                        sset, sea)] = m
             except (ImportError, KeyError, ValueError, IndexError, AttributeError, UserError):
                 pass
         _VPP_CACHE[key] = ang
     return _VPP_CACHE[key]
+
+
+def _best_vmg_on_grid(bf: Any, tws_ms: float, downwind: bool, sail_set: int | None,
+                      default: float) -> float:
+    """When the VPP's VMG optimisation does not converge (strong wind: the balanced optimum
+    can need more rudder than the blade gives before it stalls), the best VMG among the
+    fixed-TWA balanced solutions on a 2.5-deg grid (leeway counted)."""
+    from yachtsim.vpp.grids import solve_points
+    from yachtsim.vpp.optimise import OBJ_SPEED
+
+    grid = np.arange(130.0, 180.1, 2.5) if downwind else np.arange(30.0, 60.1, 2.5)
+    r = solve_points(bf, np.full(grid.size, tws_ms), grid * DEG,
+                     np.full(grid.size, OBJ_SPEED), mode="balanced",
+                     sail_sets=None if sail_set is None else [int(sail_set)])
+    v = r.at_best("speed_ms")
+    lee = r.at_best("leeway_rad")
+    vmg = v * np.cos(grid * DEG + lee) * (-1.0 if downwind else 1.0)
+    vmg = np.where(r.best >= 0, vmg, -np.inf)
+    if not np.isfinite(vmg).any():
+        return default
+    return float(grid[int(np.argmax(vmg))] * DEG)
 
 
 def steady_state(dyn: Dynamics, env: Env, twa_rad, *, sail_set: Any = 0, refine: bool = True,
@@ -191,8 +231,9 @@ def steady_state(dyn: Dynamics, env: Env, twa_rad, *, sail_set: Any = 0, refine:
     if vs is not None:
         conv_v = np.broadcast_to(np.asarray(vs.converged, bool), (n,))
         u = np.broadcast_to(np.asarray(vs.u_ms, float), (n,)).copy()
-        v = np.broadcast_to(np.asarray(vs.v_ms, float), (n,)).copy()
         phi = np.broadcast_to(np.asarray(vs.phi_rad, float), (n,)).copy()
+        # the VPP's v is the horizontal sway velocity: body v = cos(phi) v_h (level trim)
+        v = np.cos(phi) * np.broadcast_to(np.asarray(vs.v_ms, float), (n,))
         rud = np.broadcast_to(np.asarray(vs.rudder_rad, float), (n,)).copy()
         flat = np.broadcast_to(np.asarray(vs.flat, float), (n,)).copy()
         reef = np.broadcast_to(np.asarray(vs.reef, float), (n,)).copy()
@@ -261,29 +302,67 @@ def _sea(dyn: Any) -> str:
     return str(getattr(getattr(dyn, "hydro_model", None), "sea", "orc"))
 
 
-def trim_table_for(boat: Boat, tws_ms: float, sea: str = "orc") -> TrimTable:
-    """Auto-trim table from the VPP (optimum FLAT/REEF/crew vs AWA at this TWS, ORC mode)."""
-    key = ("trim", boat, round(tws_ms, 9), sea)
-    if key in _VPP_CACHE:
-        return _VPP_CACHE[key]
-    table = default_table()
-    bf = vpp_forces(boat, sea)
-    if bf is not None:
-        try:
-            from yachtsim.vpp.grids import trim_table
+TRIM_TWS_KN = (4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 20.0, 25.0, 30.0)
+TRIM_TWA_DEG = tuple(float(a) for a in range(30, 181, 10))
 
-            tt = trim_table(bf, tws_kn=(tws_ms / KNOT,), twa_deg=tuple(range(30, 181, 10)),
-                            mode="orc")
-            ok = np.asarray(tt.converged, bool).reshape(-1)
-            awa = np.abs(np.asarray(tt.awa_rad, float).reshape(-1))
-            table = trim_table_from_points(
-                np.where(ok, awa, np.nan), np.asarray(tt.flat, float).reshape(-1),
-                np.asarray(tt.reef, float).reshape(-1), np.asarray(tt.crew, float).reshape(-1),
-                "vpp")
-        except (ImportError, KeyError, ValueError, AttributeError, UserError):
-            pass
-    _VPP_CACHE[key] = table
-    return table
+
+def _trim_rows(boat: Boat, tws_list: list[float], sail_set: int, sea: str = "orc"
+               ) -> dict[float, Any]:
+    """Balanced-mode optimum trim rows of one sail set at each TWS (m/s), one batched solve
+    for the rows not yet cached: the optimum beat (upwind sets) and the TWA grid."""
+    from yachtsim.vpp.grids import solve_points
+    from yachtsim.vpp.model import KIND_UPWIND
+    from yachtsim.vpp.optimise import OBJ_SPEED, OBJ_VMG_UP
+
+    bf = vpp_forces(boat, sea)
+    out: dict[float, Any] = {}
+    todo = []
+    for t in tws_list:
+        key = ("trimrow", boat, round(t, 9), sail_set, sea)
+        if key in _VPP_CACHE:
+            out[t] = _VPP_CACHE[key]
+        else:
+            todo.append(t)
+    if not todo or bf is None:
+        return out
+    upwind = bf.kinds[sail_set] == KIND_UPWIND
+    grid = np.asarray(TRIM_TWA_DEG) * DEG
+    per_row = grid.size + (1 if upwind else 0)
+    tws = np.repeat(np.asarray(todo, float), per_row)
+    twa = np.tile(np.concatenate([[42.0 * DEG], grid]) if upwind else grid, len(todo))
+    kind = np.tile(np.concatenate([[OBJ_VMG_UP], np.full(grid.size, OBJ_SPEED)]) if upwind
+                   else np.full(grid.size, OBJ_SPEED), len(todo))
+    try:
+        r = solve_points(bf, tws, twa, kind, mode="balanced", sail_sets=[sail_set])
+    except (KeyError, ValueError, UserError):
+        return out
+    ok = r.best >= 0
+    g = {k: np.where(ok, r.per_set[k][:, 0], np.nan).reshape(len(todo), per_row)
+         for k in ("twa_rad", "awa_rad", "flat", "reef", "crew")}
+    for i, t in enumerate(todo):
+        twa_i = g["twa_rad"][i]
+        if upwind and np.isfinite(twa_i[0]):  # closer to the wind than the beat: held
+            use = np.concatenate([[True], twa_i[1:] > twa_i[0] + 2.0 * DEG])
+        else:
+            use = np.ones(per_row, bool)
+        row = trim_row_from_points(np.where(use, g["awa_rad"][i], np.nan), g["flat"][i],
+                                   g["reef"][i], g["crew"][i])
+        _VPP_CACHE[("trimrow", boat, round(t, 9), sail_set, sea)] = row
+        out[t] = row
+    return out
+
+
+def trim_table_for(boat: Boat, tws_ms: float, sea: str = "orc", sail_set: int = 0
+                   ) -> TrimTable:
+    """Auto-trim table of ``sail_set`` (:mod:`sim.autotrim`): the VPP's balanced optimum FLAT
+    / REEF / crew against AWA on rows of TWS (``TRIM_TWS_KN`` and the scenario's ``tws_ms``),
+    the default full-power table without a VPP."""
+    bf = vpp_forces(boat, sea)
+    if bf is None or not 0 <= sail_set < len(bf.sail_sets):
+        return default_table()
+    tws_list = sorted({round(k * KNOT, 9) for k in TRIM_TWS_KN} | {round(float(tws_ms), 9)})
+    rows = _trim_rows(boat, tws_list, sail_set, sea)
+    return trim_table_from_rows(list(rows), list(rows.values()), "vpp balanced")
 
 
 # ---------------------------------------------------------------------------- scenarios
@@ -373,9 +452,9 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                             "(this scenario has none; use --controller autopilot)")
     boat = load_boat(scn.boat_path) if boat is None else boat
     dsec = scn.section("dynamics")
-    opts = DynOptions(munk=bool(dsec.get("munk", True)),
+    opts = DynOptions(munk=bool(dsec.get("munk", False)),
                       heave_pitch=bool(dsec.get("heave_pitch", True)),
-                      flog_cd=float(dsec.get("flog_cd", 0.3)))
+                      flog_cd=float(dsec.get("flog_cd", DynOptions.flog_cd)))
     bf = vpp_forces(boat, sea or scn.sea)
     dyn = build_dynamics(boat, opts, aero=bf.aero if bf is not None else "build",
                          hydro=bf.hydro if bf is not None else "build")
@@ -438,7 +517,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         twa_spec = 0.0 if "heading_deg" in ini else 45.0
     if isinstance(twa_spec, str):
         sgn = -1.0 if twa_spec.startswith("-") else 1.0
-        twa_mag = beat_angle(boat, tws0, downwind=twa_spec.endswith("run"), sea=_sea(dyn))
+        twa_mag = beat_angle(boat, tws0, downwind=twa_spec.endswith("run"),
+                             sail_set=max(sail_idx, 0), sea=_sea(dyn))
         twa0 = sgn * twa_mag
     else:
         twa0 = float(twa_spec) * DEG
@@ -485,8 +565,9 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                 polar = np.full(members, np.nan)
     # controller
     asec = scn.section("autopilot")
-    gains = AutopilotGains(kp=float(asec.get("kp", 1.0)), ki=float(asec.get("ki", 0.05)),
-                           kd=float(asec.get("kd", 2.0)),
+    gains = AutopilotGains(kp=float(asec.get("kp", AutopilotGains.kp)),
+                           ki=float(asec.get("ki", AutopilotGains.ki)),
+                           kd=float(asec.get("kd", AutopilotGains.kd)),
                            turn_rate_deg_s=float(asec.get("turn_rate_deg_s", 10.0)),
                            turn_accel_deg_s2=float(asec.get("turn_accel_deg_s2", 6.0)),
                            u_ref_ms=float(np.nanmean(polar)) if np.any(np.isfinite(polar))
@@ -502,15 +583,15 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         v = float(val) * (DEG if name in ("rudder", "tab") and prop == "rate" else 1.0)
         over.setdefault(name, {})[prop] = v
     auto = bool(tsec.get("auto", True))
-    table = trim_table_for(boat, tws0, _sea(dyn)) if auto and am is not None and tws0 > 0.1 \
-        else (default_table() if auto else None)
-    if table is not None and mode == "steady":
+    table = trim_table_for(boat, tws0, _sea(dyn), sail_set=max(sail_idx, 0)) \
+        if auto and am is not None and tws0 > 0.1 else (default_table() if auto else None)
+    if table is not None and mode == "steady" and table.source != "default":
         tmp = Simulation(dyn, st.select(slice(0, 1)), make_env(wind, 1), dt_s=dt,
                          autotrim=False, controller="none")
         awa0 = float(tmp._quick_obs()["awa"][0])
         crew_w = float(st.act["crew"][0]) * (1.0 if awa0 >= 0 else -1.0)
-        table = table.with_point(awa0, float(st.act["flat"][0]), float(st.act["reef"][0]),
-                                 crew_w)
+        table = table.with_point(tws0, awa0, float(st.act["flat"][0]),
+                                 float(st.act["reef"][0]), crew_w)
     events: list[Event] = []
     for m in scn.manoeuvres:
         params = {k: v for k, v in m.items() if k not in ("type", "t_s")}
@@ -575,8 +656,9 @@ def _from_parts(cls, boat: Boat | str, state: BoatState, wind: WindField | Env |
     table = None
     if autotrim:
         tws0 = float(env.wind_at(0.0)[0][0])
-        table = trim_table_for(boat, tws0, _sea(dyn)) if dyn.aero_model is not None \
-            else default_table()
+        sset = int(state.act["sail_set"][0]) if "sail_set" in state.act else 0
+        table = trim_table_for(boat, tws0, _sea(dyn), sail_set=max(sset, 0)) \
+            if dyn.aero_model is not None else default_table()
     sim = cls(dyn, state, env, dt_s=dt_s, gains=gains, autopilot_mode=mode,
               controller="none" if controller == "none" else "autopilot", autotrim=table)
     if target_deg is not None:

@@ -9,21 +9,27 @@ goes through 0 and a gybe (+150 -> -150, i.e. target +210) through 180.
 The law, with ``V`` the signed speed through the water (negative astern,
 ``docs/conventions.md``), ``e = wrap(psi_ref - psi)``:
 
-    delta_cmd = s(V) (k(V) (Kp e + Kd (r_ref - r)) + b),      b' = k(V) Ki e
+    delta_cmd = s(V) k(V) (Kp e + Kd (r_ref - r) + b),      b' = Ki e
 
 * ``k(V) = clip((V_ref / max(|V|, V_min))^2, 0.5, 3)``: the rudder's yaw moment grows with
   the square of the speed, so the gains fall with it (``V_ref`` the scenario's steady speed,
   ``V_min`` = 0.3 m/s);
 * ``s(V) = clip(V / V_min, -1, 1)``: going astern the rudder turns the bow the other way, so
   the command changes sign; at rest the rudder has no effect and is centred;
-* ``b`` is the integral term kept as a rudder angle: the steady helm. It starts at the
-  present rudder (bumpless: a steady state stays steady). In a tack or a gybe the helm of the
-  old tack is handed over to the new one: ``b`` is mirrored (``b -> -b``, the steady helm of
-  the mirror-image state) when the TWA changes sign, so the new tack does not start with the
-  old tack's correction (that made every tack overshoot by 9-26 deg);
+* ``b`` is the integral term kept as a rudder angle at the reference speed: the steady helm
+  (the rudder a moment needs falls with V^2, so ``k(V) b`` is the helm at speed V: after a
+  tack the slower boat gets the larger helm it needs at once). It starts at the present
+  rudder (bumpless: a steady state stays steady). In a tack or a gybe the helm of the old tack
+  is handed over to the new one: ``b`` is mirrored (``b -> -b``, the steady helm of the
+  mirror-image state) when the TWA changes sign, so the new tack does not start with the old
+  tack's correction (that made every tack overshoot by 9-26 deg);
 * anti-windup: ``b`` only integrates while the command is inside the rudder range, or when
   integrating moves the command back inside, and while the boat moves (``|V| >= V_min``);
   ``|b|`` is at most the rudder range.
+
+Defaults: ``Kp`` 1.3 rad/rad, ``Ki`` 0.15 1/s, ``Kd`` 2.5 s: tuned on the YD-41's tacks at
+6, 12 and 20 kn for an overshoot below 3 deg and settling within 10 s
+(``benchmarks/manoeuvres.py``; ``docs/sim.md`` has the figures).
 """
 
 from __future__ import annotations
@@ -42,9 +48,9 @@ V_MIN_MS = 0.3
 
 @dataclass(frozen=True)
 class AutopilotGains:
-    kp: float = 1.0  # rad rudder per rad of heading error
-    ki: float = 0.05  # 1/s
-    kd: float = 2.0  # s
+    kp: float = 1.3  # rad rudder per rad of heading error
+    ki: float = 0.15  # 1/s
+    kd: float = 2.5  # s
     turn_rate_deg_s: float = 10.0
     turn_accel_deg_s2: float = 6.0
     u_ref_ms: float = 3.0
@@ -88,9 +94,10 @@ class Autopilot:
         self.handover = np.zeros(self.n)
         self.bias = np.zeros(self.n)
         if rudder is not None:
-            s = rudder_sign(u if u is not None else np.full(self.n, self.g.u_ref_ms))
-            self.bias = np.where(np.abs(s) > 0.5, np.asarray(rudder, float) / np.where(
-                np.abs(s) > 0.5, s, 1.0), 0.0)
+            v = u if u is not None else np.full(self.n, self.g.u_ref_ms)
+            sk = rudder_sign(v) * self.gain_factor(v)
+            ok = np.abs(rudder_sign(v)) > 0.5
+            self.bias = np.where(ok, np.asarray(rudder, float) / np.where(ok, sk, 1.0), 0.0)
 
     def gain_factor(self, u: NDArray) -> NDArray:
         return gain_factor(u, self.g.u_ref_ms)
@@ -135,10 +142,10 @@ class Autopilot:
         g = self.g
         k = self.gain_factor(u)
         s = rudder_sign(u)
-        raw = s * (k * (g.kp * e + g.kd * (r_ref - r)) + self.bias)
+        raw = s * k * (g.kp * e + g.kd * (r_ref - r) + self.bias)
         sat = np.abs(raw) >= g.max_rudder_rad
         grow = (~sat | (np.sign(e * s) != np.sign(raw))) & self.enabled & (np.abs(s) >= 1.0)
-        self.bias = np.clip(np.where(grow, self.bias + k * g.ki * e * dt, self.bias),
+        self.bias = np.clip(np.where(grow, self.bias + g.ki * e * dt, self.bias),
                             -g.max_rudder_rad, g.max_rudder_rad)
         return np.clip(raw, -g.max_rudder_rad, g.max_rudder_rad)
 
@@ -171,13 +178,13 @@ class Autopilot:
         e = math.pi - (math.pi - (psi_ref - psi)) % (2.0 * math.pi)
         k = min(max((g.u_ref_ms / max(abs(u), V_MIN_MS)) ** 2, 0.5), 3.0)
         s = min(max(u / V_MIN_MS, -1.0), 1.0)
-        raw = s * (k * (g.kp * e + g.kd * (r_ref - r)) + bias)
+        raw = s * k * (g.kp * e + g.kd * (r_ref - r) + bias)
         sat = abs(raw) >= g.max_rudder_rad
         es = e * s
         sge = (es > 0) - (es < 0)
         sgr = (raw > 0) - (raw < 0)
         if (not sat or sge != sgr) and bool(self.enabled[0]) and abs(s) >= 1.0:
-            bias += k * g.ki * e * dt
+            bias += g.ki * e * dt
         lim = g.max_rudder_rad
         self.bias = np.array([min(max(bias, -lim), lim)])
         return np.array([min(max(raw, -lim), lim)])

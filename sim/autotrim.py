@@ -1,15 +1,32 @@
-"""Automatic sail trim: FLAT, RED/REEF and crew follow the VPP optimum for the apparent wind.
+"""Automatic sail trim: FLAT, RED/REEF and crew follow the VPP optimum for the wind the crew
+sees.
 
-At scenario start the VPP solves its optimum trim at the scenario's TWS over a grid of TWA
-(:func:`trim_table_from_vpp`); the table is re-indexed by the apparent wind angle of each
-solution so that during a manoeuvre the trim follows the *apparent* wind the crew sees.
-Without a VPP (or where it did not converge) the defaults are full power: FLAT 1, REEF 1, crew
-fully to windward upwind (abs(AWA) < 90 deg), half out at 135 deg, centred dead downwind.
+The table (:func:`trim_table_from_rows`, built by :func:`yachtsim.sim.api.trim_table_for`)
+holds the VPP's ``balanced`` optimum trim of the sail set the boat carries, the model the
+simulator integrates, on a grid of true wind speeds (rows) and of apparent wind angles (the
+AWA of each solved TWA). The command is interpolated at the TWS at the boat (so the trim
+follows gusts and a replayed wind) and at abs(AWA):
+
+* the first point of every row is the optimum beat (the VMG optimum of the balanced model);
+  closer to the wind the trim of the beat is HELD: a crew luffing through a tack does not
+  power up the sails (the old table let the reef out from 0.70 to 1.0 in the luff of every
+  tack, which made the 24.9 deg peak heel of the shipped tack an artefact);
+* the crew comes in towards the centreline head to wind: 0 at AWA 0, back on the rail at
+  :data:`CREW_IN_AWA_RAD` (it crosses during a tack while the boat turns), and only hikes
+  while the sails are set and drawing (no sails or sheets released: no heeling moment to
+  hike against);
+* the scenario's initial steady state is inserted into the row of its TWS, so a run starts
+  exactly on the table (the steady state and the table are the same model).
+
+The commands then go through the actuators' crew-realistic rates (``sim/actuators.py``).
+Without a VPP the defaults are full power: FLAT 1, REEF 1, crew fully to windward upwind
+(abs(AWA) < 90 deg), half out at 135 deg, centred dead downwind.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from bisect import bisect_right
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,53 +37,122 @@ CREW_IN_AWA_RAD = 10.0 * DEG
 
 
 @dataclass(frozen=True)
-class TrimTable:
+class TrimRow:
+    """The trim against abs(AWA) at one TWS: solved points only; outside them the end
+    points are held (towards the wind: the beat's trim), and the crew comes in below
+    :data:`CREW_IN_AWA_RAD`."""
+
     awa_rad: NDArray  # increasing, magnitude 0..pi
     flat: NDArray
     reef: NDArray
     crew: NDArray  # windward fraction 0..1
-    source: str = "default"
+
+    def at(self, awa: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+        a = np.abs(awa)
+        crew = np.interp(a, self.awa_rad, self.crew) * np.minimum(a / CREW_IN_AWA_RAD, 1.0)
+        return (np.interp(a, self.awa_rad, self.flat), np.interp(a, self.awa_rad, self.reef),
+                crew)
 
     def with_point(self, awa_rad: float, flat: float, reef: float, crew: float,
-                   halfwidth_rad: float = 5.0 * DEG) -> TrimTable:
-        """The table with the trim of a known steady state inserted at its AWA (neighbours
-        closer than ``halfwidth_rad`` removed), so a boat started there stays in trim."""
+                   halfwidth_rad: float = 5.0 * DEG) -> TrimRow:
+        """The row with a known steady state's trim inserted at its AWA (neighbours closer
+        than ``halfwidth_rad`` removed), so a boat started there stays in trim."""
         a = abs(float(awa_rad))
         keep = np.abs(self.awa_rad - a) >= halfwidth_rad
         aw = np.concatenate([self.awa_rad[keep], [a]])
         o = np.argsort(aw, kind="stable")
-        return TrimTable(awa_rad=aw[o],
-                         flat=np.concatenate([self.flat[keep], [flat]])[o],
-                         reef=np.concatenate([self.reef[keep], [reef]])[o],
-                         crew=np.concatenate([self.crew[keep], [crew]])[o],
-                         source=self.source + "+initial")
+        return TrimRow(awa_rad=aw[o], flat=np.concatenate([self.flat[keep], [flat]])[o],
+                       reef=np.concatenate([self.reef[keep], [reef]])[o],
+                       crew=np.concatenate([self.crew[keep], [crew]])[o])
 
-    def at(self, awa: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-        a = np.abs(awa)
-        return (np.interp(a, self.awa_rad, self.flat), np.interp(a, self.awa_rad, self.reef),
-                np.interp(a, self.awa_rad, self.crew))
+
+@dataclass(frozen=True)
+class TrimTable:
+    """Rows of :class:`TrimRow` at increasing TWS; linear in TWS between rows, the end rows
+    held outside."""
+
+    tws_ms: NDArray
+    rows: tuple[TrimRow, ...]
+    source: str = "default"
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    def at(self, awa: NDArray, tws_ms: NDArray | float | None = None
+           ) -> tuple[NDArray, NDArray, NDArray]:
+        """(flat, reef, crew windward fraction) at the apparent wind angle ``awa`` (rad) and
+        the true wind speed at the boat ``tws_ms`` (default: the first row)."""
+        awa = np.asarray(awa, float)
+        if len(self.rows) == 1 or tws_ms is None:
+            return self.rows[0].at(awa)
+        if awa.size == 1:  # one boat: two rows, no masks (the per-step path)
+            t = float(np.asarray(tws_ms, float).reshape(-1)[0])
+            k = min(max(bisect_right(self.tws_list, t) - 1, 0), len(self.rows) - 2)
+            t0, t1 = self.tws_list[k], self.tws_list[k + 1]
+            w = min(max((t - t0) / (t1 - t0), 0.0), 1.0)
+            lo, hi = self.rows[k].at(awa), self.rows[k + 1].at(awa)
+            return tuple(a + (b - a) * w for a, b in zip(lo, hi, strict=True))  # type: ignore
+        tws = np.broadcast_to(np.asarray(tws_ms, float), awa.shape)
+        k = np.clip(np.searchsorted(self.tws_ms, tws) - 1, 0, len(self.rows) - 2)
+        w = np.clip((tws - self.tws_ms[k]) / (self.tws_ms[k + 1] - self.tws_ms[k]), 0.0, 1.0)
+        out = [np.zeros_like(awa) for _ in range(3)]
+        for i in np.unique(k):
+            m = k == i
+            lo, hi = self.rows[i].at(awa[m]), self.rows[i + 1].at(awa[m])
+            for j in range(3):
+                out[j][m] = lo[j] + (hi[j] - lo[j]) * w[m]
+        return out[0], out[1], out[2]
+
+    @property
+    def tws_list(self) -> list[float]:
+        cached = self.__dict__.get("_tws_list")
+        if cached is None:
+            cached = [float(t) for t in self.tws_ms]
+            object.__setattr__(self, "_tws_list", cached)
+        return cached
+
+    def with_point(self, tws_ms: float, awa_rad: float, flat: float, reef: float,
+                   crew: float) -> TrimTable:
+        """The table with a steady state's trim inserted in the row of its TWS (a row at
+        that TWS must exist, :func:`sim.api.trim_table_for` adds it)."""
+        i = int(np.argmin(np.abs(self.tws_ms - tws_ms)))
+        rows = list(self.rows)
+        rows[i] = rows[i].with_point(awa_rad, flat, reef, crew)
+        return TrimTable(tws_ms=self.tws_ms, rows=tuple(rows), source=self.source + "+initial",
+                         notes=self.notes)
 
 
 def default_table() -> TrimTable:
-    awa = np.array([0, 90, 135, 180]) * DEG
-    return TrimTable(awa_rad=awa, flat=np.ones(4), reef=np.ones(4),
-                     crew=np.array([1.0, 1.0, 0.5, 0.0]), source="default")
+    awa = np.array([CREW_IN_AWA_RAD / DEG, 90, 135, 180]) * DEG
+    row = TrimRow(awa_rad=awa, flat=np.ones(4), reef=np.ones(4),
+                  crew=np.array([1.0, 1.0, 0.5, 0.0]))
+    return TrimTable(tws_ms=np.zeros(1), rows=(row,), source="default")
+
+
+def trim_row_from_points(awa_rad, flat, reef, crew) -> TrimRow | None:
+    """A row from solved points (NaN = not converged: dropped)."""
+    a = np.abs(np.asarray(awa_rad, dtype=float))
+    f, r, c = (np.asarray(v, dtype=float) for v in (flat, reef, crew))
+    ok = np.isfinite(a) & np.isfinite(f) & np.isfinite(r) & np.isfinite(c)
+    if ok.sum() < 2:
+        return None
+    o = np.argsort(a[ok], kind="stable")
+    a, f, r, c = (v[ok][o] for v in (a, f, r, c))
+    keep = np.concatenate([[True], np.diff(a) > 1e-6])
+    return TrimRow(awa_rad=a[keep], flat=f[keep], reef=r[keep], crew=c[keep])
+
+
+def trim_table_from_rows(tws_ms, rows: list[TrimRow | None], source: str) -> TrimTable:
+    """The table from rows at ``tws_ms`` (rows that could not be solved are dropped)."""
+    pairs = [(float(t), r) for t, r in zip(np.asarray(tws_ms, float), rows, strict=True)
+             if r is not None]
+    if not pairs:
+        return default_table()
+    pairs.sort(key=lambda p: p[0])
+    return TrimTable(tws_ms=np.array([p[0] for p in pairs]), rows=tuple(p[1] for p in pairs),
+                     source=source)
 
 
 def trim_table_from_points(awa_rad, flat, reef, crew, source: str) -> TrimTable:
-    a = np.abs(np.asarray(awa_rad, dtype=float))
-    ok = np.isfinite(a) & np.isfinite(flat) & np.isfinite(reef) & np.isfinite(crew)
-    if ok.sum() < 2:
-        return default_table()
-    o = np.argsort(a[ok])
-    a = a[ok][o]
-    f, r, c = (np.asarray(v, dtype=float)[ok][o] for v in (flat, reef, crew))
-    # extend to 0 and pi with the end values, except the crew: it is on the centreline head
-    # to wind (0 at AWA 0, back on the rail at CREW_IN_AWA_RAD), so in a tack it crosses
-    # while the boat turns instead of staying on the old rail until the AWA changes sign
-    # (a sportboat, whose stability is mostly crew, heeled 41 deg on the new tack before)
-    a0 = [CREW_IN_AWA_RAD] if a[0] > CREW_IN_AWA_RAD else []
-    a = np.concatenate([[0.0], a0, a, [np.pi]])
-    f, r = (np.concatenate([[v[0]], [v[0]] * len(a0), v, [v[-1]]]) for v in (f, r))
-    c = np.concatenate([[0.0], [c[0]] * len(a0), c, [c[-1]]])
-    return TrimTable(awa_rad=a, flat=f, reef=r, crew=c, source=source)
+    """One-row table from solved points (kept for callers with a single TWS)."""
+    row = trim_row_from_points(awa_rad, flat, reef, crew)
+    return default_table() if row is None else TrimTable(tws_ms=np.zeros(1), rows=(row,),
+                                                         source=source)

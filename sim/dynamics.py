@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from yachtsim.forces.boat import Boat, HullParameters, crew_weight_kg, hull_parameters
-from yachtsim.forces.constants import DEG, RHO_AIR
+from yachtsim.forces.boat import Boat, HullParameters, hull_parameters
+from yachtsim.forces.constants import RHO_AIR
 from yachtsim.forces.wind import WindField, apparent_wind_body, rotation_body_to_ned
 from yachtsim.sim.damping import Damping, build_damping, damping_tau
 from yachtsim.sim.kinematics import eta_dot
@@ -41,7 +41,7 @@ from yachtsim.sim.restoring import (
     Restoring,
     build_restoring,
     gm_from_gz,
-    gz_from_table,
+    restoring_body,
     restoring_tau,
 )
 
@@ -57,9 +57,9 @@ class DynOptions:
     restoring: bool = True
     damping: bool = True
     coriolis: bool = True
-    munk: bool = True  # the v_r x p1 part of C_A in the moments
+    munk: bool = False  # the v_r x p1 part of C_A in the moments (docs/sim.md: off)
     heave_pitch: bool = True  # False: w, q frozen at 0 (4-DOF)
-    flog_cd: float = 0.3  # drag coefficient of flogging sails on their area
+    flog_cd: float = 0.1  # drag coefficient of flogging sails on their area (Hoerner: flags)
 
 
 @dataclass
@@ -116,8 +116,6 @@ class Dynamics:
     options: DynOptions
     sail_area_m2: float
     sail_ce_file: tuple[float, float]  # (x aft of FP, z above WL) default CE for flogging drag
-    rm_extra: Any = None  # callable(phi, speed) -> extra roll moment (ORC RMV etc.), or None
-    rmv_coef: float = 0.0  # the same as a coefficient: K += -rmv_coef * speed * phi
     aero_scalar: Any = None  # the aero model's float fast path, when verified (see _scalar_aero)
     notes: tuple[str, ...] = ()
 
@@ -192,9 +190,8 @@ class Dynamics:
         out = np.zeros((n, 6)) if f_sum is None else \
             np.concatenate([np.reshape(f_sum, (n, 3)), np.reshape(m_sum, (n, 3))], axis=1)
         if o.restoring:
-            g = restoring_tau(self.restoring, eta, act["crew"], act["cant"])
-            if self.rm_extra is not None:
-                g[:, 3] += self.rm_extra(eta[:, 3], np.hypot(nu_r[:, 0], nu_r[:, 1]))
+            g = restoring_tau(self.restoring, eta, act["crew"], act["cant"],
+                              horizontal_speed(eta, nu_r))
             out += g
             if want_parts:
                 parts["restoring"] = g
@@ -269,30 +266,15 @@ class Dynamics:
             my += float(mh[1])
             mz += float(mh[2])
         if o.restoring:
-            rs = self.restoring
-            zeta_f = down - rs.down0_m - rs.x_f_body_m * st_
-            fze = -rs.k_heave_N_m * zeta_f
-            fx += -st_ * fze
-            fy += ct * sf * fze
-            fz += ct * cf * fze
-            a = abs(phi)
-            tab = rs.gz_list
-            fi = a / rs.gz_step_rad
-            i = int(fi)
-            if i >= len(tab) - 1:
-                gz = tab[-1]
-            else:
-                gz = tab[i] + (tab[i + 1] - tab[i]) * (fi - i)
-            gz = gz if phi >= 0 else -gz
-            mx += -rs.weight_N * gz + rs.crew_weight_N * rs.crew_arm_m * float(act["crew"][0]) \
-                * cf * ct
-            if self.rmv_coef:
-                mx += -self.rmv_coef * math.hypot(u, v) * phi
-            my += -rs.k_pitch_Nm * st_ - rs.x_f_body_m * ct * fze
-            if rs.ballast_weight_N:
-                c = float(act["cant"][0])
-                mx += rs.ballast_weight_N * rs.ballast_depth_m * (
-                    math.sin(c) * cf + (1.0 - math.cos(c)) * sf)
+            g = restoring_body(self.restoring, down, phi, th, float(act["crew"][0]),
+                               float(act["cant"][0]),
+                               math.hypot(ct * u + st_ * (sf * v + cf * w), cf * v - sf * w))
+            fx += float(g[0])
+            fy += float(g[1])
+            fz += float(g[2])
+            mx += float(g[3])
+            my += float(g[4])
+            mz += float(g[5])
         if o.damping:
             dp = self.damping
             lin = dp.linear
@@ -391,6 +373,15 @@ def _hydro_fn():
     return f
 
 
+def horizontal_speed(eta: NDArray, nu_r: NDArray) -> NDArray:
+    """Horizontal speed through the water (n,), m/s (magnitude): the water-relative body
+    velocity turned into the level frame (``R_y(theta) R_x(phi)``)."""
+    phi, th = eta[:, 3], eta[:, 4]
+    cf, sf, ct, st_ = np.cos(phi), np.sin(phi), np.cos(th), np.sin(th)
+    u, v, w = nu_r[:, 0], nu_r[:, 1], nu_r[:, 2]
+    return np.hypot(ct * u + st_ * (sf * v + cf * w), cf * v - sf * w)
+
+
 def cross(a: NDArray, b: NDArray) -> NDArray:
     """Cross product of (..., 3) arrays (faster than np.cross for small batches)."""
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))
@@ -465,17 +456,6 @@ def _try_build(name: str, boat: Boat) -> tuple[Any, str | None]:
         return None, f"{name} force model not available ({exc}); its forces are zero"
 
 
-def crew_arm_m(boat: Boat, hp: HullParameters) -> float:
-    """Crew righting arm: ``crew.arm_m`` or 0.45 BMAX (+0.5 m hiking, +1.2 m per trapeze share)."""
-    c = boat.crew
-    if c.arm_m is not None:
-        return c.arm_m
-    arm = 0.45 * hp.beam_max_m
-    if c.hiking == "hiking":
-        arm += 0.5
-    return arm
-
-
 def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any = "build",
                    hydro: Any = "build") -> Dynamics:
     """Everything boat-dependent for the simulator, computed once."""
@@ -490,50 +470,19 @@ def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any =
         hydro, note = _try_build("hydro", boat)
         if note:
             notes.append(note)
-    gz_func = None
-    rm_extra = None
-    coef = 0.0
-    cw = crew_weight_kg(boat, hp)
-    arm = crew_arm_m(boat, hp)
-    if hydro is not None:
-        try:
-            from yachtsim.forces.hydro import righting_arm_m
+    if hydro is not None and getattr(hydro, "stability", None) is not None:
+        stab = hydro.stability  # the VPP's righting-moment model (ORC 4.28)
+    else:
+        from yachtsim.forces.stability import build_stability
 
-            def gz_func(h, _m=hydro):
-                return np.asarray(righting_arm_m(_m, h), dtype=float)
+        stab = build_stability(boat, hp)
+    notes.append("roll restoring: ORC 4.28 (GZ through the VPP's C1 interpolant, crew "
+                 "4.30/4.31, RMV 4.32, DSS) of forces.stability")
+    from yachtsim.forces.stability import righting_arm_m
 
-            gz_func(np.array([0.1]))
-        except (ImportError, AttributeError, TypeError, ValueError):
-            gz_func = None
-    if gz_func is None:
-        if boat.stability.gz_m:
-            gz_func = gz_from_table(boat.stability.gz_m, boat.stability.lps_deg)
-        else:
-            gm = 1.0
-            if boat.stability.rm1_Nm is not None:
-                gm = boat.stability.rm1_Nm / (hp.displacement_kg * 9.80665 * np.sin(DEG))
-
-            def gz_func(h, _gm=gm):
-                return _gm * np.sin(h) * np.cos(np.asarray(h)) ** 2
-
-            notes.append(f"GZ = {gm:.2f} sin(phi) cos^2(phi) (no GZ input, no hydro model)")
-    if hydro is not None:
-        try:
-            from yachtsim.forces.stability.righting import _stab
-
-            stab = _stab(hydro)
-            cw, arm = float(stab.crew_moment_kgm), 1.0  # crew weight x arm (ORC 4.30/4.31)
-            coef = float(stab.rmv_coef)
-            if coef != 0.0:
-                def rm_extra(phi, speed, _c=coef):  # ORC eq. 4.32 RMV = c V phi (restoring)
-                    return -_c * speed * phi
-            notes.append("roll restoring: ORC 4.28 (GZ, crew 4.30/4.31, RMV 4.32) from the "
-                         "hydro model")
-        except (ImportError, AttributeError):
-            pass
-    gm = gm_from_gz(gz_func)
+    gm = gm_from_gz(lambda h: righting_arm_m(stab, h))
     mm = build_mass(boat, hp, gm)
-    rs = build_restoring(boat, hp, mm.mass_kg, mm.x_cg_m, mm.z_cg_m, gz_func, cw, arm)
+    rs = build_restoring(boat, hp, mm.mass_kg, mm.x_cg_m, mm.z_cg_m, stab)
     k = boat.keel
     if k is not None and k.max_cant_deg > 0 and k.ballast_kg:
         depth = 0.85 * k.span_m  # as the ORC stability model (forces/stability/righting.py)
@@ -553,6 +502,5 @@ def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any =
         area, ce = 0.0, (hp.lcb_m, 2.0)
     return Dynamics(boat=boat, hp=hp, mass=mm, restoring=rs, damping=dp, aero_model=aero,
                     hydro_model=hydro, options=options, sail_area_m2=area, sail_ce_file=ce,
-                    rm_extra=rm_extra, rmv_coef=coef if rm_extra is not None else 0.0,
                     aero_scalar=_scalar_aero(aero) if aero is not None else None,
                     notes=tuple(notes) + mm.notes)

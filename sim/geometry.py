@@ -3,11 +3,8 @@
 Boat-file axes (``docs/conventions.md``): ``x`` aft of the forward end of the waterline (FP),
 ``z`` above the design waterline. :func:`to_body` converts to body axes about the CG.
 
-Hull sections (main-dimension form, the same model as :mod:`forces.boat.derive`):
-``A(x) = AMS1 (1 - xi^2)^n`` with ``xi = 2 x / LWL - 1`` and ``Cp(n) = Cp``;
-waterline beam ``b(x) = BWL (1 - xi^2)^m`` with ``Cp(m) = Cwp`` (the same integral);
-section draft ``t(x) = A(x) / (Cm b(x))`` (so the midship coefficient is constant along the
-hull), at most ``Tc``.
+Hull sections: :func:`forces.hydro.added_mass.hull_sections` (the main-dimension hull model,
+shared with the hydro model's Munk moment).
 """
 
 from __future__ import annotations
@@ -18,17 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat, HullParameters
-from yachtsim.forces.boat.derive import area_curve_exponent
+from yachtsim.forces.hydro.added_mass import HullSections, hull_sections
 
-
-@dataclass(frozen=True)
-class HullSections:
-    x_m: NDArray  # section centres, aft of FP
-    dx_m: float
-    beam_m: NDArray  # waterline beam b(x)
-    draft_m: NDArray  # section draft t(x)
-    area_m2: NDArray  # section area A(x)
-    sigma: NDArray  # A / (b t)
+__all__ = ["Bulb", "FinStrips", "HullSections", "fins", "hull_sections", "to_body"]
 
 
 @dataclass(frozen=True)
@@ -57,22 +46,6 @@ class Bulb:
     @property
     def volume_m3(self) -> float:
         return math.pi / 6.0 * self.length_m * self.width_m * self.height_m
-
-
-def hull_sections(hp: HullParameters, n: int = 40) -> HullSections:
-    lwl = hp.lwl_m
-    xi = -1.0 + (np.arange(n) + 0.5) * 2.0 / n
-    x = (xi + 1.0) * 0.5 * lwl
-    n_a = area_curve_exponent(min(max(hp.cp, 0.35), 0.85))
-    n_b = area_curve_exponent(min(max(hp.cwp, 0.4), 0.95))
-    s = 1.0 - xi * xi
-    area = hp.ams1_m2 * s**n_a
-    beam = hp.bwl_m * s**n_b
-    cm = min(max(hp.cm, 0.4), 1.0)
-    draft = np.minimum(area / (cm * np.maximum(beam, 1e-9)), hp.tc_m)
-    sigma = area / np.maximum(beam * draft, 1e-12)
-    return HullSections(x_m=x, dx_m=lwl / n, beam_m=beam, draft_m=draft, area_m2=area,
-                        sigma=np.clip(sigma, 0.3, 1.0))
 
 
 def _fin(name: str, foil, x_root_le: float, z_root: float, n: int = 12,

@@ -190,6 +190,6 @@ def zigzag_rudder(cs: ControlState, twa: NDArray, ap) -> NDArray:
         mean = side * 0.5 * (z["low"] + z["high"])
         ap.ref = np.where(done, twa, ap.ref)
         ap.set_target(done, mean, mode=0)
-        ap.bias = np.where(done, cs.zz_center, ap.bias)  # bumpless: the steady helm
+        ap.bias = np.where(done, cs.zz_center, ap.bias)  # the steady helm (near V_ref)
         cs.mode = np.where(done, AP, cs.mode)
     return cs.zz_center + cs.zz_sign * side * z["rudder"]

@@ -36,7 +36,6 @@ and the metacentre height ``KM = z_B + BM`` of the hull sections; radii of gyrat
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,7 +43,16 @@ from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat, HullParameters
 from yachtsim.forces.constants import RHO_WATER
 from yachtsim.forces.errors import UserError
+from yachtsim.forces.hydro.added_mass import (
+    lamb_k,
+    lewis_c22_c33,
+    lewis_coefficients,
+    surge_added_mass_kg,
+    sway_strips_kg,
+)
 from yachtsim.sim.geometry import Bulb, FinStrips, HullSections, fins, hull_sections, to_body
+
+__all__ = ["MassModel", "build_mass", "lamb_k", "lewis_coefficients", "metacentre", "plate_ca"]
 
 # DNV-RP-H103 (2011) App. A Table A-2: rectangular flat plate, b/a -> CA
 _DNV_BA = np.array([1.00, 1.25, 1.50, 1.59, 2.00, 2.50, 3.00, 3.17, 4.00, 5.00, 6.25, 8.00,
@@ -57,37 +65,6 @@ def plate_ca(b_over_a: float) -> float:
     """DNV-RP-H103 Table A-2 added-mass coefficient of a rectangular plate (b/a >= 1)."""
     r = max(b_over_a, 1.0 / b_over_a)
     return float(np.interp(np.log(r), np.log(_DNV_BA), _DNV_CA))
-
-
-def lamb_k(length_m: float, diameter_m: float) -> tuple[float, float]:
-    """Lamb's added-mass coefficients (k1 axial, k2 lateral) of a prolate spheroid."""
-    a = 0.5 * length_m
-    b = 0.5 * diameter_m
-    if a <= b * 1.0001:
-        return 0.5, 0.5  # sphere
-    e = math.sqrt(1.0 - (b / a) ** 2)
-    lg = math.log((1.0 + e) / (1.0 - e))
-    alpha0 = 2.0 * (1.0 - e * e) / e**3 * (0.5 * lg - e)
-    beta0 = 1.0 / (e * e) - (1.0 - e * e) / (2.0 * e**3) * lg
-    return alpha0 / (2.0 - alpha0), beta0 / (2.0 - beta0)
-
-
-def lewis_coefficients(h: NDArray, sigma: NDArray) -> tuple[NDArray, NDArray]:
-    """Lewis parameters (a1, a3) from H = b/(2t) and the area coefficient (Journee & Massie 4.2).
-
-    Outside the Lewis range (re-entrant or non-unique forms) sigma is moved to the nearest
-    valid value.
-    """
-    h = np.clip(np.asarray(h, dtype=float), 0.05, 50.0)
-    s = np.asarray(sigma, dtype=float)
-    k = (h - 1.0) / (h + 1.0)
-    # validity: 9 - 2 C1 >= 0 and a3 within (-1/3, 1)
-    c1 = (3.0 + 4.0 * s / np.pi) + (1.0 - 4.0 * s / np.pi) * k * k
-    c1 = np.clip(c1, 1e-6, 4.5)
-    a3 = (-c1 + 3.0 + np.sqrt(9.0 - 2.0 * c1)) / c1
-    a3 = np.clip(a3, -0.3, 0.9)
-    a1 = (1.0 + a3) * k
-    return a1, a3
 
 
 @dataclass(frozen=True)
@@ -151,17 +128,13 @@ def build_mass(boat: Boat, hp: HullParameters, gm_m: float) -> MassModel:
     rho = RHO_WATER
     parts: dict[str, NDArray] = {}
     # --- surge (Soding 1982) ---
-    a11 = 2.7 * rho * hp.volume_m3 ** (5.0 / 3.0) / hp.lwl_m**2
+    a11 = surge_added_mass_kg(hp, rho)
     xh_b, zh_b = to_body(hp.lcb_m, -0.424 * hp.tc_m, x_cg, z_cg)
     parts["hull_surge"] = _contrib(a11, np.array([[1.0, 0, 0, 0, float(zh_b), 0]]))
-    # --- hull sway / heave, Lewis strips ---
-    h = sec.beam_m / (2.0 * np.maximum(sec.draft_m, 1e-6))
-    a1, a3 = lewis_coefficients(h, sec.sigma)
-    c33 = ((1 + a1) ** 2 + 3 * a3**2) / (1 + a1 + a3) ** 2
-    c22 = ((1 - a1) ** 2 + 3 * a3**2) / (1 - a1 + a3) ** 2
-    j_sway = lamb_k(hp.lwl_m, 2.0 * hp.tc_m)[1]
+    # --- hull sway / heave, Lewis strips (forces.hydro.added_mass) ---
+    _, c33 = lewis_c22_c33(sec)
     j_heave = lamb_k(hp.lwl_m, hp.bwl_m)[1]
-    a22 = rho * np.pi * sec.draft_m**2 / 2.0 * c22 * sec.dx_m * j_sway
+    a22 = sway_strips_kg(hp, sec, rho)
     a33 = rho * np.pi * sec.beam_m**2 / 8.0 * c33 * sec.dx_m * j_heave
     xb, zs_b = to_body(sec.x_m, -0.424 * sec.draft_m, x_cg, z_cg)
     n = xb.size

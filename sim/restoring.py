@@ -1,28 +1,42 @@
-"""Hydrostatic restoring g(eta) and the crew's righting moment.
+"""Hydrostatic restoring g(eta) and the crew's righting moment (Fossen 2021, sec. 4.1).
 
-* **Roll**: ``K = -Delta g GZ(phi)`` with the boat's righting-arm curve (the hydro model's
-  ``righting_arm_m`` when available, else the boat file's ``stability.gz_m``), sampled once on a
-  1-deg grid over 0..180 deg and extended as an odd function.
-* **Heave**: the earth-vertical buoyancy change ``-rho g Awp zeta_F``, ``zeta_F`` the sinkage at
-  the centre of flotation (``zeta_F = zeta - x_F sin(theta)``), turned into body axes.
-* **Pitch**: ``M = -rho g V GM_L sin(theta)`` about the CG, plus the moment of the heave force at
-  the LCF. ``GM_L = BM_L + z_B - z_G``, ``BM_L = I_L / V``, ``I_L`` the waterplane's
-  longitudinal second moment about the LCF from the hull sections (:mod:`sim.geometry`).
-* **Canting keel** (``keel.max_cant_deg`` > 0 and ``keel.ballast_kg``): :func:`ballast_moment`.
-* **Crew**: crew weight ``W_c`` at a lateral position ``y_c = crew * arm`` (body axes,
-  ``crew`` the signed actuator state, +1 = starboard rail): ``K = W_c y_c cos(phi) cos(theta)``
-  (ORC 4.4.3 form: crew righting moment = weight x arm x cos(heel)).
+The hydrostatic forces are earth-fixed: the weight ``W`` acts down at the CG (the body
+origin), the buoyancy ``B = W + dB`` acts up at the centre of buoyancy. Written in the level
+frame (horizontal x along the heading, y to starboard, z down; the body frame without heel and
+trim), their resultant is the vertical force ``(0, 0, -dB)`` and, since both are vertical,
+a HORIZONTAL moment ``r_B x f_B = (K_L, M_L, 0)`` set by the horizontal offsets of the point
+of action from the CG; the body-axis ``g(eta)`` is that force and moment turned into body axes
+(``v_body = R_x(phi)^T R_y(theta)^T v_level``). So a heeled, trimmed boat feels no
+restoring moment about the vertical (before, the pitch moment was applied about the body y
+axis: heeled, it left a false yaw moment, 12.7 kN m on the YD-41's 12 kn beat).
+
+* **Roll** ``K_L = -RM(phi, V, crew)``: the ORC righting moment (eq. 4.28) of
+  :func:`forces.stability.righting_moment`, the VPP's own function: hull ``Delta g GZ(phi)``
+  through the VPP's C1 GZ interpolant (``forces.interp``), crew weight x arm x cos(heel)
+  (4.30/4.31, ``crew`` the signed actuator position, +1 = starboard rail, turned into the
+  windward fraction the ORC function takes), RMV ``c V phi`` (4.32, ``V`` the horizontal
+  speed through the water) and the DSS moment. The transverse offset of the buoyancy is
+  ``y_B = W GZ(phi) / B``.
+* **Heave**: ``dB = rho g Awp zeta_F``, ``zeta_F`` the sinkage at the centre of flotation
+  (``zeta_F = zeta - x_F sin(theta)``).
+* **Pitch** ``M_L = -W GM_L sin(theta) + dB x_F cos(theta)``, ``GM_L = BM_L + z_B - z_G``,
+  ``BM_L = I_L / V``, ``I_L`` the waterplane's longitudinal second moment about the LCF from
+  the hull sections (:mod:`sim.geometry`); the sinkage's buoyancy acts at the LCF.
+* **Canting keel** (``keel.max_cant_deg`` > 0 and ``keel.ballast_kg``): :func:`ballast_moment`,
+  a roll moment of the bulb's weight, level frame like the rest.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat, HullParameters
 from yachtsim.forces.constants import DEG, RHO_WATER, G
+from yachtsim.forces.stability import righting_arm_m, righting_moment, righting_moment_scalar
 from yachtsim.sim.geometry import hull_sections
 from yachtsim.sim.mass import metacentre
 
@@ -30,76 +44,34 @@ from yachtsim.sim.mass import metacentre
 @dataclass(frozen=True)
 class Restoring:
     weight_N: float
-    gz_heel_rad: NDArray  # 0..pi
-    gz_m: NDArray
+    stability: Any  # forces.stability.StabilityModel: the VPP's righting-moment model
     k_heave_N_m: float
     x_f_body_m: float
     k_pitch_Nm: float
     gm_m: float
     gm_l_m: float
-    crew_weight_N: float
-    crew_arm_m: float
     down0_m: float  # equilibrium 'down' coordinate of the CG (= -z_cg)
     ballast_weight_N: float = 0.0  # canting keel: bulb + fin weight (0: fixed keel)
     ballast_depth_m: float = 0.0  # its depth below the cant axis
 
-    @property
-    def gz_list(self) -> list[float]:
-        """GZ on the uniform heel grid as a Python list (the single-boat fast path)."""
-        cached = self.__dict__.get("_gz_list")
-        if cached is None:
-            cached = [float(v) for v in self.gz_m]
-            object.__setattr__(self, "_gz_list", cached)
-        return cached
-
-    @property
-    def gz_step_rad(self) -> float:
-        return float(self.gz_heel_rad[1] - self.gz_heel_rad[0])
-
     def gz(self, phi: NDArray) -> NDArray:
-        """Odd-extended GZ(phi), m."""
-        a = np.abs(phi)
-        return np.sign(phi) * np.interp(a, self.gz_heel_rad, self.gz_m)
-
-
-def gz_from_table(pairs: tuple[tuple[float, float], ...], lps_deg: float | None = None
-                  ) -> Callable[[NDArray], NDArray]:
-    """A GZ(heel) function from [heel_deg, gz_m] pairs; beyond the table a sine-shaped fall to
-    zero at the limit of positive stability (``lps_deg``, default 120 deg)."""
-    h = np.array([p[0] for p in pairs], dtype=float) * DEG
-    z = np.array([p[1] for p in pairs], dtype=float)
-    lps = (lps_deg or 120.0) * DEG
-
-    def f(heel: NDArray) -> NDArray:
-        heel = np.asarray(heel, dtype=float)
-        inside = np.interp(heel, h, z)
-        if h[-1] >= lps:
-            return inside
-        # beyond the last point: z_last * cos-taper to 0 at lps, then negative (capsize side)
-        s = np.clip((heel - h[-1]) / (lps - h[-1]), 0.0, 2.0)
-        outside = z[-1] * np.cos(0.5 * np.pi * s)
-        return np.where(heel <= h[-1], inside, outside)
-
-    return f
+        """Odd GZ(phi), m: the VPP's interpolant (:func:`forces.stability.righting_arm_m`)."""
+        return righting_arm_m(self.stability, phi)
 
 
 def build_restoring(boat: Boat, hp: HullParameters, mass_kg: float, x_cg_m: float,
-                    z_cg_m: float, gz_func: Callable[[NDArray], NDArray], crew_weight_kg: float,
-                    crew_arm_m: float) -> Restoring:
-    grid = np.linspace(0.0, np.pi, 181)
-    gz = np.asarray(gz_func(grid), dtype=float)
-    gz[0] = 0.0
-    gm = gm_from_gz(gz_func)
+                    z_cg_m: float, stability: Any) -> Restoring:
+    """``stability``: the hydro model's :class:`forces.stability.StabilityModel` (the VPP's)."""
+    gm = gm_from_gz(lambda h: righting_arm_m(stability, h))
     sec = hull_sections(hp)
     zb, _ = metacentre(hp, sec)
     x_f = hp.lcf_m
     i_l = float(np.sum(sec.beam_m * (sec.x_m - x_f) ** 2) * sec.dx_m)
     gm_l = i_l / hp.volume_m3 + zb - z_cg_m
     return Restoring(
-        weight_N=mass_kg * G, gz_heel_rad=grid, gz_m=gz,
+        weight_N=mass_kg * G, stability=stability,
         k_heave_N_m=RHO_WATER * G * hp.awp_m2, x_f_body_m=x_cg_m - x_f,
-        k_pitch_Nm=mass_kg * G * gm_l, gm_m=gm, gm_l_m=gm_l,
-        crew_weight_N=crew_weight_kg * G, crew_arm_m=crew_arm_m, down0_m=-z_cg_m)
+        k_pitch_Nm=mass_kg * G * gm_l, gm_m=gm, gm_l_m=gm_l, down0_m=-z_cg_m)
 
 
 def gm_from_gz(gz_func: Callable[[NDArray], NDArray]) -> float:
@@ -108,24 +80,43 @@ def gm_from_gz(gz_func: Callable[[NDArray], NDArray]) -> float:
     return float(np.asarray(gz_func(np.array([a])))[0] / np.sin(a))
 
 
-def restoring_tau(rs: Restoring, eta: NDArray, crew: NDArray | float = 0.0,
-                  cant: NDArray | float = 0.0) -> NDArray:
-    """Restoring generalised force on the right-hand side, ``-g(eta)`` plus the crew (..., 6)."""
-    phi, theta = eta[..., 3], eta[..., 4]
+def restoring_level(rs: Restoring, down, phi, theta, crew=0.0, cant=0.0, speed_ms=0.0):
+    """The hydrostatic + crew resultant in the level frame: (vertical force down, N; roll
+    moment about the horizontal longitudinal axis, N m; pitch moment about the horizontal
+    transverse axis, N m). The level-frame yaw moment is zero (all forces are vertical).
+    Arrays or, for one boat, Python floats (the same formulas; the roll moment then goes
+    through :func:`forces.stability.righting_moment_scalar`)."""
+    sth, cth = np.sin(theta), np.cos(theta)
+    d_b = rs.k_heave_N_m * (down - rs.down0_m - rs.x_f_body_m * sth)  # extra buoyancy, N
+    if np.ndim(phi) == 0:
+        w = -float(crew) if phi >= 0.0 else float(crew)  # windward fraction of the ORC form
+        k_l = -righting_moment_scalar(rs.stability, float(phi), float(speed_ms), w)
+    else:
+        side = np.where(phi >= 0.0, 1.0, -1.0)
+        rm = righting_moment(rs.stability, phi, speed_ms, -side * np.asarray(crew, float))
+        k_l = -np.asarray(rm.total_Nm, float)
+    if rs.ballast_weight_N:
+        k_l = k_l + ballast_moment(rs, phi, cant)
+    m_l = -rs.k_pitch_Nm * sth + d_b * rs.x_f_body_m * cth
+    return -d_b, k_l, m_l
+
+
+def restoring_body(rs: Restoring, down, phi, theta, crew=0.0, cant=0.0, speed_ms=0.0):
+    """:func:`restoring_level` turned from the level frame into body axes
+    (``v_body = R_x(phi)^T R_y(theta)^T v_level``): the six components (X, Y, Z, K, M, N)."""
+    f_d, k_l, m_l = restoring_level(rs, down, phi, theta, crew, cant, speed_ms)
     cphi, sphi = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(theta), np.sin(theta)
-    zeta_f = eta[..., 2] - rs.down0_m - rs.x_f_body_m * sth
-    fz_e = -rs.k_heave_N_m * zeta_f  # earth z (down) force
-    out = np.zeros(eta.shape[:-1] + (6,))
-    # body components of an earth-vertical force: R^T (0, 0, F)
-    out[..., 0] = -sth * fz_e
-    out[..., 1] = cth * sphi * fz_e
-    out[..., 2] = cth * cphi * fz_e
-    out[..., 3] = -rs.weight_N * rs.gz(phi) + rs.crew_weight_N * rs.crew_arm_m * crew * cphi * cth
-    out[..., 4] = -rs.k_pitch_Nm * sth - rs.x_f_body_m * cth * fz_e
-    if rs.ballast_weight_N:
-        out[..., 3] += ballast_moment(rs, phi, cant)
-    return out
+    return (-sth * f_d, cth * sphi * f_d, cth * cphi * f_d, cth * k_l,
+            cphi * m_l + sphi * sth * k_l, -sphi * m_l + cphi * sth * k_l)
+
+
+def restoring_tau(rs: Restoring, eta: NDArray, crew: NDArray | float = 0.0,
+                  cant: NDArray | float = 0.0, speed_ms: NDArray | float = 0.0) -> NDArray:
+    """Restoring generalised force on the right-hand side, ``-g(eta)`` plus the crew (..., 6),
+    body axes (:func:`restoring_body` on arrays)."""
+    parts = restoring_body(rs, eta[..., 2], eta[..., 3], eta[..., 4], crew, cant, speed_ms)
+    return np.stack(np.broadcast_arrays(*parts), axis=-1)
 
 
 def ballast_moment(rs: Restoring, phi, cant):

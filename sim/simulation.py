@@ -46,6 +46,35 @@ def fast_apparent_wind(tws, twd, eta, nu, ce) -> tuple[NDArray, NDArray]:
     return np.hypot(vx, vy), np.arctan2(-vy, -vx)
 
 
+CROSSING_S = (2.0, 6.0)
+"""Shortest and longest time (s) the sails take to cross from one side to the other."""
+
+
+def crossing_side(side: NDArray, awa: NDArray, aws: NDArray, dt: float, boom_m: float
+                  ) -> NDArray:
+    """The sails' side after ``dt``: +1 set for starboard tack (wind from starboard, sails to
+    port), -1 for port tack, in between while they cross. When the apparent wind changes
+    side (a tack through head to wind, a gybe through dead downwind) the sails follow it
+    across in ``clip(4 E / AWS, 2 s, 6 s)`` (the wind blows the boom's length E across; the
+    crew helps them over in light air): slower in a gybe's weak apparent wind than in a
+    tack."""
+    target = np.where(awa >= 0.0, 1.0, -1.0)
+    t_cross = np.clip(4.0 * boom_m / np.maximum(aws, 1e-3), *CROSSING_S)
+    step = 2.0 * dt / t_cross
+    return side + np.clip(target - side, -step, step)
+
+
+def drawing(act: dict[str, NDArray]) -> dict[str, NDArray]:
+    """The actuator values the force model sees: while the sails cross (abs(side) < 1) they
+    draw only in proportion abs(side) and flog for the rest (the sheet's flogging model)."""
+    side = act.get("side")
+    if side is None or bool(np.all(np.abs(side) >= 1.0)):
+        return act
+    out = dict(act)
+    out["sheet"] = act["sheet"] * np.abs(side)
+    return out
+
+
 @dataclass
 class Controls:
     """Commands for one step; ``None`` = from the controller / auto-trim. Broadcast to (n,).
@@ -129,6 +158,7 @@ class Simulation:
             else st.act["reef"].copy()
         obs = self._quick_obs()
         side = np.where(obs["awa"] >= 0, 1.0, -1.0)
+        st.act.setdefault("side", side.copy())
         cmd["crew_w"] = np.full(self.n, float(trim["crew"])) if "crew" in trim \
             else st.act["crew"] * side
         cmd["cant_w"] = st.act["cant"] * side
@@ -140,6 +170,8 @@ class Simulation:
                              self.speed_ms())
         self.recorder = Recorder(every=record_every or max(1, int(round(0.1 / self.dt_s))))
         self._f = lambda t, x, a: self.dyn.rhs(t, x, a, self.env)
+        rig = dyn.boat.rig
+        self._boom_m = float(rig.e_m) if rig is not None else 4.0
 
     # ------------------------------------------------------------------ state
     def _fill_state(self, st: BoatState) -> None:
@@ -162,6 +194,7 @@ class Simulation:
         if t_s is not None:
             self.t0, self.k = float(t_s), 0
         obs = self._quick_obs()
+        st.act.setdefault("side", np.where(obs["awa"] >= 0, 1.0, -1.0))
         for key in ("rudder", "tab", "flat", "reef", "sheet", "cant", "sail_set"):
             self.cs.cmd[key] = st.act[key].copy()
         self.cs.cmd["crew_w"] = st.act["crew"] * np.where(obs["awa"] >= 0, 1.0, -1.0)
@@ -246,6 +279,7 @@ class Simulation:
             "awa_deg": q["awa"] / DEG, "aws_kn": q["aws"] / KNOT, "vmg_kn": vmg / KNOT,
             "rudder_deg": a["rudder"] / DEG, "tab_deg": a["tab"] / DEG, "flat": a["flat"].copy(),
             "reef": a["reef"].copy(), "crew": a["crew"].copy(), "sheet": a["sheet"].copy(),
+            "sails_side": a["side"].copy(),
             "sail_set": a["sail_set"].astype(float),
             "rudder_cmd_deg": self.cs.cmd["rudder"] / DEG,
         }
@@ -276,6 +310,7 @@ class Simulation:
     # ------------------------------------------------------------------ stepping
     def _commands(self, controls: Controls | None) -> dict[str, NDArray]:
         q = self._quick_obs()
+        self._q = q
         st = self.state
         cs = self.cs
         ap = self.autopilot
@@ -299,15 +334,16 @@ class Simulation:
             cs.release_awa = np.where(rel, np.nan, cs.release_awa)
         side = np.where(q["awa"] >= 0, 1.0, -1.0)
         if self.trim_table is not None and cs.auto_trim.any():
-            f, r, c = self.trim_table.at(q["awa"])
+            f, r, c = self.trim_table.at(q["awa"], q["tws"])
             au = cs.auto_trim
             flat = np.where(au, f, cmd["flat_w"])
             reef = np.where(au, r, cmd["reef_w"])
             crew_w = np.where(au, c, cmd["crew_w"])
         else:
             flat, reef, crew_w = cmd["flat_w"], cmd["reef_w"], cmd["crew_w"]
-        # with the sheets eased the sails stop heeling the boat: the crew comes inboard with them
-        crew_w = crew_w * np.clip(cmd["sheet"], 0.0, 1.0)
+        # the crew hikes only against a heeling moment: with the sheets eased the sails stop
+        # heeling the boat and the crew comes inboard with them; without sails it sits in
+        crew_w = crew_w * np.clip(cmd["sheet"], 0.0, 1.0) * (cmd["sail_set"] >= 0)
         out = {"rudder": cmd["rudder"], "tab": cmd["tab"], "flat": flat, "reef": reef,
                "crew": crew_w * side, "sheet": cmd["sheet"], "cant": cmd["cant_w"] * side,
                "sail_set": cmd["sail_set"]}
@@ -362,8 +398,10 @@ class Simulation:
         st = self.state
         act0 = st.act
         act1 = act_mod.advance(self.specs, act0, cmd, self.dt_s)
+        act1["side"] = crossing_side(act0["side"], self._q["awa"], self._q["aws"], self.dt_s,
+                                     self._boom_m)
         x = np.concatenate([st.eta, st.nu], axis=1)
-        x1 = rk4_step(self._f, self.t_s, x, self.dt_s, act0, act1)
+        x1 = rk4_step(self._f, self.t_s, x, self.dt_s, drawing(act0), drawing(act1))
         x1[:, 5] = np.mod(x1[:, 5], 2 * np.pi)
         self.state = BoatState(x1[:, 0:6], x1[:, 6:12], act1)
         self.k += 1

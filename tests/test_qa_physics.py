@@ -169,8 +169,10 @@ def test_yd41_figures_a_sailor_knows() -> None:
 def test_yd41_beat_signs_in_body_axes() -> None:
     """Starboard tack, TWS 12 kn, TWA 45, 6.5 kn, heel 20 deg to port, leeway 6.6 deg: the
     sails push to port and heel the boat to port (K < 0), drive forward and pitch the bow down;
-    the keel pushes to starboard and, being below the origin, also heels to port; weather helm
-    (N < 0: the bow wants to turn to port, into the wind)."""
+    the keel pushes to starboard and, being below the origin, also heels to port. Yaw: the sails'
+    side force ahead of the origin turns the bow to port, away from the wind (N < 0); the hull
+    turns it to starboard, into the wind (N > 0: the heeled canoe body's Munk moment,
+    forces.hydro.added_mass, 5.2 kN m here, outweighs the keel's and the rudder's lever)."""
     am, hm = _models("yd41")
     vs, heel, lee = 6.5 * KNOT, math.radians(20.0), math.radians(6.6)
     nu = np.array([vs * math.cos(lee), -vs * math.sin(lee), 0.0, 0.0, 0.0, 0.0])
@@ -179,7 +181,7 @@ def test_yd41_beat_signs_in_body_axes() -> None:
                                  6.36, 0.0)
     Fh, Mh, _ = hydro_forces_body(hm, nu, eu, 0.0, 0.0, 6.36, 0.0)
     assert Fa[0] > 1000 and Fa[1] < -5000 and Ma[0] < -40000 and Ma[1] < 0 and Ma[2] < 0
-    assert Fh[0] < 0 and Fh[1] > 4000 and Mh[0] < 0 and Mh[2] < 0
+    assert Fh[0] < 0 and Fh[1] > 4000 and Mh[0] < 0 and Mh[2] > 0
     # aero heeling arm about the waterline ~ the CE height (ORC CEH 8.76 m)
     assert 7.5 < -Ma[0] / -Fa[1] < 9.5
 

@@ -156,14 +156,15 @@ def test_autotrim_crew_comes_in_head_to_wind() -> None:
 
 
 def test_diverging_run_is_one_line_not_a_traceback() -> None:
-    """dt 0.3 s makes the YD-41 tack diverge (it raised OverflowError deep in the hydro model)."""
+    """dt 0.5 s makes the YD-41 tack diverge (it raised OverflowError deep in the hydro model;
+    0.3 s diverged before the fixes of issue 13, the tack now runs at up to 0.3 s)."""
     import warnings
 
     from yachtsim.forces.errors import UserError
     from yachtsim.sim.api import execute, setup_scenario
 
-    setup = setup_scenario(str(ROOT / "scenarios" / "tack.toml"), dt_s=0.3)
+    setup = setup_scenario(str(ROOT / "scenarios" / "tack.toml"), dt_s=0.5)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # overflow on the way to infinity
-        with pytest.raises(UserError, match="dt_s = 0.3: the simulation diverged at t = "):
+        with pytest.raises(UserError, match="dt_s = 0.5: the simulation diverged at t = "):
             execute(setup)

@@ -90,7 +90,10 @@ def test_rk4_error_shrinks_with_fourth_power_of_dt():
 
 
 def test_kinetic_energy_conserved_with_forces_off():
-    d = bare(restoring=False, damping=False)
+    # the added-mass Coriolis matrix is skew-symmetric with Kirchhoff's Munk term on (the
+    # ideal-fluid check of C_RB and C_A); normal runs take the steady Munk couple from the
+    # hydro model instead (forces.hydro.added_mass, docs/sim.md) and leave this term off
+    d = bare(restoring=False, damping=False, munk=True)
     x0 = np.zeros((1, 12))
     x0[0, 6:12] = [3.0, -0.4, 0.1, 0.3, -0.05, 0.2]
     tr = integrate(d, x0, 0.01, 10.0)
@@ -104,7 +107,10 @@ def test_total_energy_conserved_with_restoring_roll():
     import dataclasses
 
     # the ORC speed-dependent RMV term is not conservative: off here
-    d = dataclasses.replace(bare(damping=False, heave_pitch=False), rm_extra=None, rmv_coef=0.0)
+    d0 = bare(damping=False, heave_pitch=False)
+    rs = d0.restoring
+    d = dataclasses.replace(d0, restoring=dataclasses.replace(
+        rs, stability=dataclasses.replace(rs.stability, rmv_coef=0.0)))
     x0 = x_rest(d, math.radians(15.0))
     tr = integrate(d, x0, 0.01, 6.0)
     nu = tr[:, 6:12]

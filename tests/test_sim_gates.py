@@ -4,9 +4,9 @@ it; the runs below are real simulations (YD-41, 12 kn unless said otherwise):
 * GOOD: a tack with the default autopilot;
 * FALLBACK: a failed tack: the boat luffs through head to wind to TWA -10 and falls back onto
   the old tack (the old head_to_wind gate passed it: the TWA changed sign);
-* SLUGGISH: a tack with a badly tuned autopilot (kp 3, no integral, little damping) that
-  overshoots the new tack and swings about it (low and fast: the old speed_recovered gate
-  passed that);
+* SLUGGISH: a tack with a badly tuned autopilot (kp 4, ki 0.5, little damping) that
+  overshoots the new tack by 10 deg and swings about it (low and fast: the old
+  speed_recovered gate passed that);
 * IRONS: released at rest head to wind with the sheets eased, rudder centred: it goes astern;
 * ZIGZAG: one zig-zag cycle 40/50 deg TWA with 5 deg of rudder.
 """
@@ -43,7 +43,7 @@ def run(name: str):
             {"type": "heading", "t_s": 2.0, "heading_deg": 10.0},
             {"type": "heading", "t_s": 8.0, "heading_deg": 320.0}]})
     elif name == "SLUGGISH":
-        s = _scn({"duration_s": 45.0, "autopilot": {"kp": 3.0, "ki": 0.0, "kd": 0.3},
+        s = _scn({"duration_s": 45.0, "autopilot": {"kp": 4.0, "ki": 0.5, "kd": 0.2},
                   "manoeuvres": [{"type": "tack", "t_s": 5.0}]})
     elif name == "IRONS":
         s = _scn({"duration_s": 20.0, "controller": "none",

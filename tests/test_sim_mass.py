@@ -48,19 +48,8 @@ def test_surge_added_mass_soding_hand_value():
     assert d.mass.m_a[0, 0] == pytest.approx(392.6, abs=1.0)
 
 
-def test_added_mass_ratios_are_physical():
+def test_added_mass_matrix_is_physical():
     d = dyn()
-    m = d.mass.mass_kg
-    ixx, iyy, izz = d.mass.inertia_kgm2
-    a = d.mass.added
-    # published sailing-yacht sets (reference notes): mx/m 0.04-0.13, my/m 0.3-0.8,
-    # Jxx/Ixx 0.1-0.8, Jzz/Izz 0.2-1, mz/m 2-3, Jyy/Iyy 1.4
-    assert 0.02 < a["x_udot_kg"] / m < 0.15
-    assert 0.2 < a["y_vdot_kg"] / m < 1.0
-    assert 1.0 < a["z_wdot_kg"] / m < 5.0
-    assert 0.03 < a["k_pdot_kgm2"] / ixx < 0.8
-    assert 0.3 < a["m_qdot_kgm2"] / iyy < 3.0  # infinite-frequency value of a flat hull
-    assert 0.05 < a["n_rdot_kgm2"] / izz < 1.0
     ma = d.mass.m_a
     assert np.allclose(ma, ma.T)
     assert np.all(np.linalg.eigvalsh(d.mass.m_total) > 0)
@@ -118,3 +107,59 @@ def test_canting_keel_righting_moment_hand_value():
     from yachtsim.sim.actuators import default_specs
 
     assert default_specs(d.boat)["cant"].hi == pytest.approx(math.radians(40.0))
+
+
+def test_righting_moment_scalar_equals_the_array_function():
+    """The one-boat path of the restoring uses forces.stability.righting_moment_scalar: the
+    same ORC 4.28 righting moment as the VPP's array function."""
+    from yachtsim.forces.stability import righting_moment, righting_moment_scalar
+
+    d = dyn()
+    s = d.restoring.stability
+    rng = np.random.default_rng(2)
+    for h, v, c in zip(rng.uniform(-1.2, 1.2, 40), rng.uniform(-2, 6, 40),
+                       rng.uniform(-1, 1, 40), strict=True):
+        ref = float(righting_moment(s, np.array([h]), np.array([v]), np.array([c])).total_Nm[0])
+        assert righting_moment_scalar(s, float(h), float(v), float(c)) == pytest.approx(
+            ref, rel=1e-12, abs=1e-9)
+
+
+def test_added_mass_method_reproduces_the_published_fujin_set():
+    """The estimator (Lewis-form double-body strips, Lamb's end correction: the method of the
+    Masuyama group, whose Fujin set the reference notes quote) applied to the Fujin model's own
+    particulars (LWL 1.311 m, BWL 0.364 m, hull draft 0.069 m, Cb 0.432, Cp 0.563, Cwp 0.676,
+    fresh water) against its published hull values: mz 39.71 kg, Jyy 1.628 kg m^2, my 4.42 kg,
+    Jzz 0.3326 kg m^2 (within 25 %: the data are a third-party transcription). So the YD-41's
+    ratios outside the ranges quoted from other boats (mz/m 3.7 against 2.0-2.6, Jzz/Izz 0.12
+    against 0.24-0.97) come from its shape: mz/m grows with B/T (YD-41 7.95, Fujin 5.3:
+    2.6 x 7.95 / 5.3 = 3.9) and my/m, Jzz/Izz fall with it (docs/sim.md)."""
+    from yachtsim.forces.boat import hull_parameters
+    hp0 = hull_parameters(load_boat(BOAT))
+    L, B, T, cb, cp, cwp = 1.311, 0.364, 0.069, 0.432, 0.563, 0.676
+    cm = cb / cp
+    hp = dataclasses.replace(hp0, lwl_m=L, bwl_m=B, tc_m=T, cp=cp, cm=cm, cwp=cwp,
+                             ams1_m2=cm * B * T, volume_m3=cb * L * B * T, lcb_m=L / 2,
+                             lcf_m=L / 2, loa_m=L, displacement_kg=15.3)
+    from yachtsim.forces.hydro.added_mass import hull_sections, lamb_k, lewis_c22_c33
+
+    sec = hull_sections(hp)
+    c22, c33 = lewis_c22_c33(sec)
+    rho = 1000.0
+    x = sec.x_m - L / 2
+    a33 = rho * np.pi * sec.beam_m**2 / 8 * c33 * sec.dx_m * lamb_k(L, B)[1]
+    a22 = rho * np.pi * sec.draft_m**2 / 2 * c22 * sec.dx_m * lamb_k(L, 2 * T)[1]
+    assert a33.sum() == pytest.approx(39.71, rel=0.25)
+    assert (a33 * x**2).sum() == pytest.approx(1.628, rel=0.25)
+    assert a22.sum() == pytest.approx(4.42, rel=0.25)
+    assert (a22 * x**2).sum() == pytest.approx(0.3326, rel=0.25)
+    # and the YD-41's own ratios follow its proportions: the published 2.0-2.6 for mz/m
+    # scaled by B/T (7.95 / 5.3), the published my/m, Jxx/Ixx ranges as they are
+    d = dyn()
+    m = d.mass.mass_kg
+    ixx = d.mass.inertia_kgm2[0]
+    a = d.mass.added
+    bt = d.hp.bwl_m / d.hp.tc_m
+    assert 2.0 * bt / 5.3 < a["z_wdot_kg"] / m < 2.6 * bt / 5.3
+    assert 0.29 < a["y_vdot_kg"] / m < 0.82
+    assert 0.13 < a["k_pdot_kgm2"] / ixx < 0.8
+    assert 0.04 < a["x_udot_kg"] / m < 0.13

@@ -149,10 +149,13 @@ def test_single_boat_apparent_wind_path_equals_batched_path():
 def test_autopilot_hands_the_steady_helm_over_to_the_new_tack():
     """The integral (the steady helm, 4 deg on starboard tack) is mirrored when the TWA changes
     sign in a tack; before, the old tack's correction stayed and every tack overshot."""
-    g = AutopilotGains()
+    g = AutopilotGains(u_ref_ms=4.0)
     ap = Autopilot(1, g, "twa")
     ap.reset(np.array([0.7]), np.array([-0.7]), np.array([4 * DEG]), np.array([4.0]))
-    assert ap.bias[0] == pytest.approx(4 * DEG)  # bumpless start
+    assert ap.bias[0] == pytest.approx(4 * DEG)  # bumpless start (at the reference speed)
+    slow = Autopilot(1, g, "twa")  # slower than the reference: the same rudder is less helm
+    slow.reset(np.array([0.7]), np.array([-0.7]), np.array([4 * DEG]), np.array([2.0]))
+    assert slow.bias[0] * slow.gain_factor(np.array([2.0]))[0] == pytest.approx(4 * DEG)
     ap.set_target(np.array([True]), np.array([-0.7]))
     ap.start_turn(np.array([True]), np.array([0.7]))
     twd = np.array([0.0])

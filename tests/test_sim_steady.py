@@ -38,30 +38,72 @@ def test_steady_state_holds_speed_and_heel_over_60s():
     assert all(bool(v.all()) for v in r.gates.values())
 
 
-def test_steady_state_is_close_to_vpp_balanced():
-    info = steady_run().setup.info
-    assert info.source == "vpp+refined"
-    # the 6-DOF equilibrium (horizontal motion, heave/pitch trim, Munk moment) against the
-    # VPP's 4-DOF balanced solution: documented difference (docs/sim.md) below 6 % in speed
-    # and 2.5 deg in heel at 12 kn on the beat
-    assert info.speed_ms[0] == pytest.approx(info.vpp_speed_ms[0], rel=0.06)
-    assert abs(abs(info.heel_rad[0]) - info.vpp_heel_rad[0]) < 2.5 * DEG
+@lru_cache(maxsize=1)
+def _yd41_dyn():
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.sim.api import vpp_forces
+    from yachtsim.sim.dynamics import build_dynamics
+
+    boat = load_boat(ROOT / "scenarios" / "boats" / "yd41.toml")
+    bf = vpp_forces(boat)
+    return boat, build_dynamics(boat, aero=bf.aero, hydro=bf.hydro)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tws_kn", [6.0, 12.0, 20.0, 25.0])
+@pytest.mark.parametrize("twa", ["beat", 90.0])
+def test_steady_state_equals_the_balanced_vpp(tws_kn, twa):
+    """The simulator's own 6-DOF equilibrium (free heave and pitch, horizontal motion) at the
+    VPP's heading TWA and trim against the VPP's balanced solution: within 0.5 % speed,
+    0.5 deg heel and 1 deg rudder. Before the fixes of issue 13 the Kirchhoff Munk term with
+    the heave added mass, the restoring's false yaw moment and the VPP's vertical motion made
+    it 37 deg of heel against 30 at 20 kn."""
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import beat_angle, make_env, steady_state
+
+    boat, dyn = _yd41_dyn()
+    env = make_env(WindField(tws_ms=tws_kn * KNOT), 1)
+    a = beat_angle(boat, tws_kn * KNOT, False, 0) if twa == "beat" else twa * DEG
+    st, info = steady_state(dyn, env, a, sail_set=0)
+    assert info.source == "vpp+refined" and info.converged[0]
+    assert info.speed_ms[0] == pytest.approx(info.vpp_speed_ms[0], rel=0.005)
+    assert abs(abs(info.heel_rad[0]) - info.vpp_heel_rad[0]) < 0.5 * DEG
+    from yachtsim.sim.api import _vpp_steady_one
+
+    vs = _vpp_steady_one(boat, tws_kn * KNOT, float(a), 0)
+    assert abs(info.rudder_rad[0] - vs.rudder_rad) < 1.0 * DEG
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tws_kn", [12.0, 16.0])
+def test_weather_helm_upwind(tws_kn):
+    """Real yachts carry 1-5 deg of weather helm upwind. On starboard tack weather helm is a
+    negative rudder angle (the rudder turns the bow to port, away from the wind it wants to
+    round up into). The YD-41's comes from the heeled canoe body's Munk moment
+    (forces.hydro.added_mass); without it the boat had 4.6 deg of lee helm at 12 kn."""
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import beat_angle, make_env, steady_state
+
+    boat, dyn = _yd41_dyn()
+    env = make_env(WindField(tws_ms=tws_kn * KNOT), 1)
+    _, info = steady_state(dyn, env, beat_angle(boat, tws_kn * KNOT, False, 0), sail_set=0)
+    helm = -info.rudder_rad[0] / DEG
+    assert 1.0 < helm < 8.0
 
 
 def test_vpp_balanced_state_balances_the_simulator_forces():
-    # the VPP's kinematics (w = 0, level trim, heading from the TWA): the simulator's surge,
-    # sway and roll equations vanish at the VPP balanced solution (same force models, same
-    # signs); the yaw and pitch balance differ by design (Munk moment, earth-vertical yaw axis
-    # of the VPP, free pitch here), see docs/sim.md
+    # the VPP's balanced state (level trim, heading from the TWA, horizontal motion: its v is
+    # the horizontal sway velocity) put into the simulator's forces: surge, sway, roll and the
+    # yaw moment about the VERTICAL vanish (same force models, the same ORC righting moment,
+    # the same Munk couple). Before, the restoring's pitch moment about the body y axis left
+    # a false yaw moment of 12.7 kN m at this heel and the VPP moved the boat vertically.
     from yachtsim.forces.wind import WindField
     from yachtsim.sim.api import _vpp_steady_one, make_env, vpp_forces
     from yachtsim.sim.dynamics import DynOptions, build_dynamics
 
     boat = steady_run().setup.boat
     bf = vpp_forces(boat)
-    # damping off: with w = 0 a heeled boat sliding sideways moves vertically (heave damping)
-    d = build_dynamics(boat, DynOptions(heave_pitch=False, damping=False), aero=bf.aero,
-                       hydro=bf.hydro)
+    d = build_dynamics(boat, DynOptions(heave_pitch=False), aero=bf.aero, hydro=bf.hydro)
     env = make_env(WindField(tws_ms=12 * KNOT), 1)
     tw = 40 * DEG
     vs = _vpp_steady_one(boat, 12 * KNOT, tw, 0)
@@ -71,14 +113,38 @@ def test_vpp_balanced_state_balances_the_simulator_forces():
     x[0, 3] = vs.phi_rad
     x[0, 5] = (-tw) % (2 * math.pi)
     x[0, 6] = vs.u_ms
-    x[0, 7] = vs.v_ms
+    x[0, 7] = math.cos(vs.phi_rad) * vs.v_ms
+    x[0, 8] = -math.sin(vs.phi_rad) * vs.v_ms
     act = {"rudder": np.array([vs.rudder_rad]), "tab": np.zeros(1), "flat": np.array([vs.flat]),
            "reef": np.array([vs.reef]), "crew": np.array([vs.crew]), "sheet": np.ones(1),
            "cant": np.zeros(1), "sail_set": np.array([vs.sail_set])}
     tau, _ = d.tau(0.0, x, act, env)
     w = d.restoring.weight_N
-    assert abs(tau[0, 0]) < 2e-3 * w and abs(tau[0, 1]) < 2e-3 * w  # below 130 N
-    assert abs(tau[0, 3]) < 2e-3 * w * 1.0  # below 130 N m against RM ~ 45 000 N m
+    sf, cf = math.sin(vs.phi_rad), math.cos(vs.phi_rad)
+    assert abs(tau[0, 0]) < 1e-3 * w  # surge, below 64 N
+    assert abs(cf * tau[0, 1] - sf * tau[0, 2]) < 1e-3 * w  # horizontal sway force
+    assert abs(tau[0, 3]) < 1e-3 * w * 1.0  # roll, below 64 N m against RM ~ 45 000 N m
+    assert abs(sf * tau[0, 4] + cf * tau[0, 5]) < 1e-3 * w  # yaw about the vertical
+
+
+def test_restoring_has_no_moment_about_the_vertical():
+    """A heeled, trimmed boat at rest: the hydrostatic forces are vertical, so their moment is
+    horizontal (Fossen's g(eta) for a floating body). Before the fix the pitch moment acted
+    about the body y axis: heeled 20 deg and trimmed 1.5 deg it left 20.4 kN m about the
+    vertical (the old formula: cos(theta) sin(phi) M_y)."""
+    from yachtsim.sim.restoring import restoring_tau
+
+    d = steady_run().setup.dyn
+    rs = d.restoring
+    for phi, th in ((-20.0, -1.5), (25.0, 2.0), (-8.0, 0.5)):
+        eta = np.array([[0.0, 0.0, rs.down0_m + 0.02, phi * DEG, th * DEG, 1.0]])
+        g = restoring_tau(rs, eta, crew=0.5, speed_ms=3.0)[0]
+        p, t = phi * DEG, th * DEG
+        e_down = np.array([-math.sin(t), math.cos(t) * math.sin(p), math.cos(t) * math.cos(p)])
+        assert abs(g[3:6] @ e_down) < 1e-9 * rs.weight_N
+        assert abs(g[4]) > 1e3  # there is a pitch moment to leave a yaw part
+        # the force is vertical too: no horizontal component
+        assert np.allclose(np.cross(g[0:3], e_down), 0.0, atol=1e-9 * rs.weight_N)
 
 
 @pytest.mark.slow

@@ -577,9 +577,15 @@ class SteadyState:
 
 
 def steady_state(boat: Any, tws_ms: float, twa_rad: float, mode: str = "balanced",
-                 sail_set: int | str | None = None, sea: str | None = None) -> SteadyState:
+                 sail_set: int | str | None = None, sea: str | None = None,
+                 objective: str = "speed") -> SteadyState:
     """Optimised steady state at (TWS, TWA): the best sail set (or the one given), the
-    optimal FLAT / REEF / crew. Never raises on non-convergence: check ``converged``."""
+    optimal FLAT / REEF / crew. Never raises on non-convergence: check ``converged``.
+    ``objective`` "vmg_up" / "vmg_down": the optimum beat / run instead (``twa_rad`` only
+    gives the tack by its sign; the state's ``twa_rad`` is the optimum angle)."""
+    kinds = {"speed": OBJ_SPEED, "vmg_up": OBJ_VMG_UP, "vmg_down": OBJ_VMG_DOWN}
+    if objective not in kinds:
+        raise ValueError(f"objective {objective!r}: allowed {tuple(kinds)}")
     model = as_model(boat, sea)
     sets = None
     if sail_set is not None:
@@ -588,12 +594,14 @@ def steady_state(boat: Any, tws_ms: float, twa_rad: float, mode: str = "balanced
     twa = float(twa_rad)
     if abs(twa) < 1e-9:
         twa = 1e-9
-    r = solve_points(model, np.array([tws_ms]), np.array([twa]), np.array([OBJ_SPEED]),
-                     mode=mode, sail_sets=sets)
+    r = solve_points(model, np.array([tws_ms]), np.array([twa]),
+                     np.array([kinds[objective]]), mode=mode, sail_sets=sets)
     b = int(r.best[0])
     j = max(b, 0)
     tack = 1.0 if twa >= 0 else -1.0
     ps = {k: float(v[0, j]) for k, v in r.per_set.items()}
+    if objective != "speed":
+        twa_rad = tack * ps["twa_rad"]
     x = r.x[0, j]
     if mode == "orc":
         u = ps["speed_ms"] * np.cos(ps["leeway_rad"])

@@ -194,8 +194,12 @@ class BoatForces:
         u, v, phi = _arr(u_ms), _arr(v_ms), _arr(phi_rad)
         shape = np.broadcast_shapes(twa.shape, u.shape, v.shape, phi.shape)
         z = np.zeros(shape)
+        sp, cp = np.sin(phi), np.cos(phi)
         euler = np.stack([phi + z, z, z], axis=-1)  # heading 0: TWD = TWA
-        nu = np.stack([u + z, v + z, z, z, z, z], axis=-1)
+        # horizontal motion: ``v`` is the horizontal sway velocity; in the heeled body axes it
+        # is (0, cos(phi) v, -sin(phi) v). (Body (u, v, 0) at heel moved the boat vertically at
+        # v sin(phi), 0.15 m/s on the YD-41 beat, and the keel saw the wrong drift.)
+        nu = np.stack([u + z, cp * v + z, -sp * v + z, z, z, z], axis=-1)
         fa, ma, parts = aero_forces_body(self.aero, sail_set, flat, reef, tws_ms, twa + z,
                                          euler, nu, self.origin_x_m, self.origin_z_m)
         fh, mh, _ = hydro_forces_body(self.hydro, nu, euler, rudder_rad, 0.0,
@@ -215,7 +219,6 @@ class BoatForces:
             else np.full(shape, np.nan)
         f = fa + fh
         mm = ma + mh
-        sp, cp = np.sin(phi), np.cos(phi)
         # Heave and pitch are not solved: the sinkage and trim adjust so that the hydrostatic
         # force (earth vertical) and trim couple (about the earth-horizontal transverse axis)
         # balance whatever is left in those directions. The remaining equations are the

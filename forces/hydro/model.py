@@ -17,6 +17,7 @@ from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.hydro import dsyhs, induced, propeller, residuary, transom, viscous, waves
 from yachtsim.forces.hydro import heel as heel_drag
+from yachtsim.forces.hydro.added_mass import CanoeAddedMass, canoe_added_mass, munk_yaw_moment
 from yachtsim.forces.hydro.lift import foil_coefficients
 from yachtsim.forces.stability.righting import StabilityModel, build_stability
 
@@ -137,6 +138,7 @@ class HydroModel:
     n_hull_keel: int
     inv_sqrt_gl: float
     scalar_cache: tuple = ()  # per-foil float tuples for the batch-of-one path
+    canoe_added_mass: CanoeAddedMass | None = None  # Munk moment (forces.hydro.added_mass)
     notes: tuple[str, ...] = ()
     validity: tuple[str, ...] = ()
     extras: dict = field(default_factory=dict)
@@ -519,6 +521,7 @@ def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = Fa
     )
     body = _build_body(boat, hp, model_kw, keel_span, cant)
     model_kw.update(body)
+    model_kw["canoe_added_mass"] = canoe_added_mass(hp, rho)
     model_kw["notes"] = tuple(notes)
     model_kw["validity"] = validity
     return HydroModel(**model_kw)
@@ -950,6 +953,18 @@ def hydro_forces_body(model: HydroModel, nu_r, euler, rudder_rad, tab_rad=0.0,
     M[..., 0] = (ry * fz - rz * fy).sum(-1) - hz * fry
     M[..., 1] = (rz * fx - rx * fz).sum(-1) + hz * frx
     M[..., 2] = (rx * fy - ry * fx).sum(-1) + hx * fry
+    if m.canoe_added_mass is not None:
+        # Munk couple of the canoe body about the vertical (forces.hydro.added_mass), from
+        # the horizontal water-relative velocity of the hull point (LCB) in the heading
+        # frame; into body axes along the vertical (-s_theta, c_theta s_phi, c_theta c_phi)
+        th = np.asarray(euler, float)[..., 1]
+        sf, cf, st_, ct = np.sin(phi), np.cos(phi), np.sin(th), np.cos(th)
+        u0, v0, w0 = uhx, uhy, w[..., 0] - q[..., 0] * hx
+        nz_ = munk_yaw_moment(m.canoe_added_mass, ct * u0 + st_ * (sf * v0 + cf * w0),
+                              cf * v0 - sf * w0, phi)
+        M[..., 0] += -st_ * nz_
+        M[..., 1] += ct * sf * nz_
+        M[..., 2] += ct * cf * nz_
     # ---- parts (cheap views; (...) shaped) ----------------------------------------------
     nh = m.n_hull_keel
     yhk = fy[..., :nh]
@@ -1061,8 +1076,19 @@ def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox
     res = float(r0 + (r1 - r0) * tf)
     kk = res * uhx * uhx / (vh * vh * vh + 1e-12)
     frx, fry = -kk * uhx, -kk * uhy
+    mxs, mys, mzs = mxs - hz * fry, mys + hz * frx, mzs + hx * fry
+    ca = m.canoe_added_mass
+    if ca is not None:  # the Munk couple, as in the vectorised path
+        th = float(np.asarray(euler, float).reshape(3)[1])
+        sth, cth = math.sin(th), math.cos(th)
+        wh = w - q * hx  # the hull point's velocity (uhx, uhy, wh), as the vectorised path
+        nz_ = float(munk_yaw_moment(ca, cth * uhx + sth * (sh * uhy + ch * wh),
+                                    ch * uhy - sh * wh, phi))
+        mxs += -sth * nz_
+        mys += cth * sh * nz_
+        mzs += cth * ch * nz_
     F = np.array([fxs + frx, fys + fry, fzs]).reshape(shape + (3,))
-    M = np.array([mxs - hz * fry, mys + hz * frx, mzs + hx * fry]).reshape(shape + (3,))
+    M = np.array([mxs, mys, mzs]).reshape(shape + (3,))
     if shape == ():  # numpy scalars: np.full costs ~1 us each on this per-step path
         def full(val: float) -> np.ndarray:
             return np.float64(val)  # type: ignore[return-value]

@@ -9,7 +9,8 @@ from yachtsim.forces.stability.righting import (
     righting_arm_m,
     righting_arm_scalar,
     righting_moment,
+    righting_moment_scalar,
 )
 
 __all__ = ["RMResult", "StabilityModel", "build_stability", "default_rm1_kgm", "righting_arm_m",
-           "righting_arm_scalar", "righting_moment"]
+           "righting_arm_scalar", "righting_moment", "righting_moment_scalar"]

@@ -276,6 +276,26 @@ def righting_arm_scalar(model: object, heel_rad: float) -> float:
     return g if heel_rad >= 0 else -g
 
 
+def righting_moment_scalar(model: object, heel_rad: float, speed_ms: float,
+                           crew: float = 1.0) -> float:
+    """:func:`righting_moment` ``total_Nm`` for Python floats (the simulator's one-boat path;
+    tested equal to the array function, ``tests/test_stability_righting.py``)."""
+    s = _stab(model)
+    sgn = 1.0 if heel_rad >= 0 else -1.0
+    a = abs(heel_rad)
+    ca = math.cos(a)
+    total = s.displacement_kg * G * righting_arm_scalar(s, heel_rad)
+    total += sgn * crew * s.crew_moment_kgm * G * ca + sgn * s.rmv_coef * abs(speed_ms) * a
+    if s.ballast_kg > 0 and s.cant_rad > 0:
+        total += sgn * s.ballast_kg * G * s.ballast_depth_m * (
+            math.sin(s.cant_rad) * ca - (1 - math.cos(s.cant_rad)) * math.sin(a))
+    if s.water_ballast_moment_kgm > 0:
+        total += sgn * s.water_ballast_moment_kgm * G * ca
+    if s.dss_coef > 0:
+        total += sgn * min(s.dss_coef * speed_ms * speed_ms * ca, s.dss_cap_nm)
+    return total
+
+
 def righting_moment(model: object, heel_rad: np.ndarray, speed_ms: np.ndarray,
                     crew: np.ndarray | float = 1.0) -> RMResult:
     """ORC eq. 4.28 righting moment (N m) at heel (rad), speed (m/s) and crew position

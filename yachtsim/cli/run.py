@@ -181,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.sim.scenario import MAX_MEMBERS, load_scenario
 
     if args.dt is not None and not (1e-4 <= args.dt <= 0.2):
-        # the YD-41 tack diverges at 0.3 s (RK4 on the roll / sway modes), works at 0.25 s
+        # RK4 on the roll / sway modes: the YD-41 tack diverges at 0.5 s, runs at 0.3 s
         raise UserError(f"--dt = {args.dt}: must be between 0.0001 and 0.2 s")
     if args.realtime is not None and not (MIN_REALTIME <= args.realtime < float("inf")):
         raise UserError(f"--realtime = {args.realtime}: must be a number of at least "
