@@ -362,7 +362,8 @@ def trim_table_for(boat: Boat, tws_ms: float, sea: str = "orc", sail_set: int = 
         return default_table()
     tws_list = sorted({round(k * KNOT, 9) for k in TRIM_TWS_KN} | {round(float(tws_ms), 9)})
     rows = _trim_rows(boat, tws_list, sail_set, sea)
-    return trim_table_from_rows(list(rows), list(rows.values()), "vpp balanced")
+    return trim_table_from_rows(list(rows), list(rows.values()), "vpp balanced",
+                                tws_ref_ms=float(tws_ms))
 
 
 # ---------------------------------------------------------------------------- scenarios

@@ -75,12 +75,16 @@ class TrimTable:
     rows: tuple[TrimRow, ...]
     source: str = "default"
     notes: tuple[str, ...] = field(default_factory=tuple)
+    tws_ref_ms: float | None = None  # the TWS it was built for (lookups without a TWS)
 
     def at(self, awa: NDArray, tws_ms: NDArray | float | None = None
            ) -> tuple[NDArray, NDArray, NDArray]:
         """(flat, reef, crew windward fraction) at the apparent wind angle ``awa`` (rad) and
-        the true wind speed at the boat ``tws_ms`` (default: the first row)."""
+        the true wind speed at the boat ``tws_ms`` (default: the TWS the table was built for,
+        else the first row)."""
         awa = np.asarray(awa, float)
+        if tws_ms is None:
+            tws_ms = self.tws_ref_ms
         if len(self.rows) == 1 or tws_ms is None:
             return self.rows[0].at(awa)
         if awa.size == 1:  # one boat: two rows, no masks (the per-step path)
@@ -117,7 +121,7 @@ class TrimTable:
         rows = list(self.rows)
         rows[i] = rows[i].with_point(awa_rad, flat, reef, crew)
         return TrimTable(tws_ms=self.tws_ms, rows=tuple(rows), source=self.source + "+initial",
-                         notes=self.notes)
+                         notes=self.notes, tws_ref_ms=tws_ms)
 
 
 def default_table() -> TrimTable:
@@ -140,15 +144,17 @@ def trim_row_from_points(awa_rad, flat, reef, crew) -> TrimRow | None:
     return TrimRow(awa_rad=a[keep], flat=f[keep], reef=r[keep], crew=c[keep])
 
 
-def trim_table_from_rows(tws_ms, rows: list[TrimRow | None], source: str) -> TrimTable:
-    """The table from rows at ``tws_ms`` (rows that could not be solved are dropped)."""
+def trim_table_from_rows(tws_ms, rows: list[TrimRow | None], source: str,
+                         tws_ref_ms: float | None = None) -> TrimTable:
+    """The table from rows at ``tws_ms`` (rows that could not be solved are dropped);
+    ``tws_ref_ms`` the TWS it is built for (the default of :meth:`TrimTable.at`)."""
     pairs = [(float(t), r) for t, r in zip(np.asarray(tws_ms, float), rows, strict=True)
              if r is not None]
     if not pairs:
         return default_table()
     pairs.sort(key=lambda p: p[0])
     return TrimTable(tws_ms=np.array([p[0] for p in pairs]), rows=tuple(p[1] for p in pairs),
-                     source=source)
+                     source=source, tws_ref_ms=tws_ref_ms)
 
 
 def trim_table_from_points(awa_rad, flat, reef, crew, source: str) -> TrimTable:

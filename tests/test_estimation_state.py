@@ -190,12 +190,13 @@ def test_track_made_by_our_simulator_is_recovered():
     from yachtsim.sim.estimation.synthetic import simulated_track
 
     track, tru = simulated_track(seed=2)
-    # the instrument leeway calibration of this boat model: the ORC lift-area lines of the
-    # YD-41 give about 7.5 deg at 8 kn and 21 deg heel, K = 7.5 * 8^2 / 21 = 23 (the
-    # estimator's default K = 10 is a typical masthead-instrument value)
+    # the instrument leeway calibration of this boat model: the simulator's beat at 42 deg
+    # sails 5.2 deg of leeway at 8.1 kn and 22.7 deg heel, K = 5.2 * 8.1^2 / 22.7 = 15 (it was
+    # 23 before the simulator moved horizontally, issue 13; the estimator's default K = 10 is
+    # a typical masthead-instrument value)
     from yachtsim.sim.estimation.kalman import EstimatorConfig
 
-    est = estimate_state(track, EstimatorConfig(leeway_k=23.0), origin=(59.47, 24.80))
+    est = estimate_state(track, EstimatorConfig(leeway_k=15.0), origin=(59.47, 24.80))
     assert _rms(est.north_m - tru["north_m"]) < 1.0
     assert _rms(est.east_m - tru["east_m"]) < 1.0
     assert math.degrees(_rms(_ang(est.hdg_rad - tru["hdg_rad"]))) < 1.0
