@@ -455,7 +455,8 @@ def gen_options() -> list[dict]:
                    ("--realtime", "nan"), ("--members", str(10**12)), ("--members", "0"),
                    ("--dt", "1e-5")):
         add("run", ["run", tack, "--no-log", opt, v])
-    add("unknown-option", ["polar", yd, "--tws", "10"])
+    add("unknown-option", ["polar", yd, "--tws", "10", "--twa-deg", "60"], refuse=None)  # abbrev
+    add("unknown-option", ["polar", yd, "--tws-knots", "10"])
     add("unknown-option", ["run", tack, "--realtme", "1"])
     add("radian-twa", ["polar", yd, "--tws-kn", "10", "--twa-deg", "0.8,1.2,2.5"], refuse=None)
     for d in ("0", "-1", "100", "1e400"):
@@ -466,7 +467,8 @@ def gen_options() -> list[dict]:
     add("hydro-waterline", ["hydrostatics", str(HULL), "--waterline-z-m", "nan"])
     add("hydro-vcg", ["hydrostatics", str(HULL), "--vcg-m", "1e308"])
     add("replay-duration", ["replay", str(DATA / "tallinn-2024-05-15-excerpt.csv"),
-                            "--duration", "1e308", "--branch-at", "60"])
+                            "--duration", "1e308", "--branch-at", "60"], refuse=None)
+    cases[-1]["limit"] = 200.0  # clamped to the end of the log: a long, legitimate branch
     add("replay-wind", ["replay", str(DATA / "tallinn-2023-09-27-excerpt.gpx"), "--wind",
                         "nan,0"])
     return cases
@@ -561,7 +563,7 @@ def gen_signals() -> list[dict]:
     cases = []
     for sig in ("SIGTERM", "SIGINT", "SIGKILL", "SIGHUP"):
         for delay in (4.0, 7.0):
-            cases.append({"kind": "signal:" + sig, "signal": sig, "delay": delay,
+            cases.append({"kind": "signal:" + sig, "signal": sig, "delay": delay - 2.0,
                           "files": {"scn.toml": text}, "refuse": None,
                           "argv": ["run", "{d}/scn.toml", "-o", "{d}/out.mcap"]})
     cases.append({"kind": "names:same-second", "files": {"scn.toml": dumps(_scenario_base())},
@@ -639,6 +641,7 @@ def judge(case: dict, rc: Any, out: str, err: str, before: dict[str, str], d: Pa
         lines = [ln for ln in err.splitlines() if ln.strip()]
         bad = [ln for ln in lines if not (ln.startswith("yachtsim: error:")
                                           or ln.startswith("yachtsim: warning:")
+                                          or ln.startswith("yachtsim: note:")
                                           or ln.startswith("usage:") or ln.startswith("  ")
                                           or ln.startswith("yachtsim ") or "error:" in ln)]
         if not lines:
@@ -698,6 +701,11 @@ def _materialise(case: dict, d: Path) -> tuple[list[str], dict[str, str]]:
         o = d / "ro"
         o.mkdir()
         os.chmod(o, 0o555)
+        if os.geteuid() == 0:  # root ignores permission bits: a read-only bind mount
+            r1 = subprocess.run(["mount", "--bind", str(o), str(o)], capture_output=True)
+            r2 = subprocess.run(["mount", "-o", "remount,bind,ro", str(o)], capture_output=True)
+            if r1.returncode or r2.returncode:
+                return [], {"skip": "no read-only mount"}
     elif place == "parent-is-file":
         (d / "afile").write_text("x")
         o = d / "afile"
@@ -710,7 +718,10 @@ def _materialise(case: dict, d: Path) -> tuple[list[str], dict[str, str]]:
                            capture_output=True)
         if r.returncode != 0:
             return [], {"skip": "no tmpfs"}
-        (o / "filler").write_bytes(b"\0" * 200_000)
+        with contextlib.suppress(OSError), open(o / "filler", "wb") as fh:
+            while True:  # fill the device to the last byte
+                fh.write(b"\0" * 4096)
+                fh.flush()
     argv = [a.replace("{d}", str(d)).replace("{o}", str(o)) for a in case["argv"]]
     return argv, extra
 
@@ -781,6 +792,8 @@ def run_case(case: dict) -> dict:
     finally:
         if case.get("place") == "full-disk":
             subprocess.run(["umount", str(d / "full")], capture_output=True)
+        if case.get("place") == "read-only":
+            subprocess.run(["umount", str(d / "ro")], capture_output=True)
         for p in d.rglob("*"):
             with contextlib.suppress(OSError):
                 if p.is_dir() and not p.is_symlink():
@@ -799,7 +812,12 @@ def _rrd_same(a: Path, b: Path) -> bool:
 
 def _run_signal(case: dict, argv: list[str], d: Path, before: dict) -> dict:
     p = subprocess.Popen(_yachtsim_cmd() + argv, cwd=d, env=_env(), stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.time() + 120  # the run's log exists (setup done), then the delay
+    while time.time() < deadline and p.poll() is None and not any(
+            x.name.endswith(".part") or x.suffix == ".mcap" for x in d.iterdir()):
+        time.sleep(0.2)
     time.sleep(case["delay"])
     p.send_signal(getattr(signal, case["signal"]))
     try:
@@ -957,7 +975,8 @@ def main() -> int:
     results = []
     t0 = time.time()
     for i, case in enumerate(cases):
-        limit = 200.0 if ("signal" in case or case.get("parallel") or case.get("twice")) \
+        limit = case.get("limit") or 200.0 if ("signal" in case or case.get("parallel")
+                                                or case.get("twice") or case.get("limit")) \
             else TIME_LIMIT_S
         res = w.run(case, limit)
         res.setdefault("argv", case.get("argv"))

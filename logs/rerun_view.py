@@ -232,21 +232,44 @@ def _port_open(port: int) -> bool:
         return False
 
 
-def _start_viewer(rec: Any, wait_s: float = 1.0) -> bool:
-    """Use a viewer already listening on `VIEWER_PORT`, else spawn one (rr.spawn itself waits a
-    few seconds for it to bind) and check it listens. False when none can be reached: then
-    nothing is ever sent over the network."""
+VIEWER_BIND_ENV = "YACHTSIM_VIEWER_BIND"
+"""Address a spawned viewer listens on: 127.0.0.1 (this machine only) unless this environment
+variable names another (``0.0.0.0`` to accept connections from the network)."""
+
+
+def viewer_command(exe: str, port: int = VIEWER_PORT) -> list[str]:
+    """The command line of a spawned rerun viewer: its gRPC server on 127.0.0.1 only (rerun's
+    own default, and ``rr.spawn``'s, is 0.0.0.0: every interface)."""
+    bind = os.environ.get(VIEWER_BIND_ENV, "").strip() or "127.0.0.1"
+    return [exe, "--port", str(port), "--bind", bind, "--hide-welcome-screen",
+            "--memory-limit", "75%"]
+
+
+def _start_viewer(rec: Any, wait_s: float = 5.0) -> bool:
+    """Use a viewer already listening on `VIEWER_PORT`, else start one bound to 127.0.0.1
+    (:func:`viewer_command`; no shell) and wait up to ``wait_s`` for it to listen. False when
+    none can be reached: then nothing is ever sent over the network."""
+    import shutil
+    import subprocess
     import time
 
-    import rerun as rr
-
+    del rec
     if _port_open(VIEWER_PORT):
         return True
-    exe = Path(sys.executable).with_name("rerun")
+    exe = Path(sys.executable).with_name("rerun" + (".exe" if sys.platform == "win32" else ""))
+    path = str(exe) if exe.exists() else shutil.which("rerun")
+    if path is None:
+        return False
+    opts: dict[str, Any] = {"stdin": subprocess.DEVNULL, "stdout": subprocess.DEVNULL,
+                            "stderr": subprocess.DEVNULL,
+                            "env": {**os.environ, "RERUN_APP_ONLY": "true"}}
+    if sys.platform == "win32":
+        opts["creationflags"] = getattr(subprocess, "DETACHED_PROCESS", 0)
+    else:
+        opts["start_new_session"] = True  # outlives the command, as rr.spawn's does
     try:
-        rr.spawn(port=VIEWER_PORT, connect=False, hide_welcome_screen=True, recording=rec,
-                 executable_path=str(exe) if exe.exists() else None)
-    except Exception:  # no viewer binary, cannot start
+        subprocess.Popen(viewer_command(path), **opts)
+    except OSError:  # cannot start
         return False
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:

@@ -412,7 +412,8 @@ def _rudder_table_from_log(path: str, scn: Scenario) -> list[list[float]]:
     else:
         import csv
 
-        text = read_user_text(p, "prescribed rudder log", ".mcap or .csv")
+        text = read_user_text(p, "prescribed rudder log", ".mcap or .csv",
+                              max_bytes=64 << 20)  # an hour at 100 Hz is about 10 MB
         table = list(csv.DictReader(text.splitlines()))
         if not table or "t_s" not in table[0] or "rudder_deg" not in table[0]:
             raise UserError(f"{where}: a CSV needs the columns t_s and rudder_deg")
@@ -451,6 +452,9 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
             raise UserError(f"{scn.path}: prescribed is missing: controller 'prescribed' needs "
                             "[prescribed] rudder_deg = [[t_s, deg], ...] or log = FILE "
                             "(this scenario has none; use --controller autopilot)")
+    presc_table = None  # a prescribed log is read (and refused) before any solving
+    if (controller or scn.controller) == "prescribed" and not pr.get("rudder_deg"):
+        presc_table = _rudder_table_from_log(pr["log"], scn)
     boat = load_boat(scn.boat_path) if boat is None else boat
     dsec = scn.section("dynamics")
     opts = DynOptions(munk=bool(dsec.get("munk", False)),
@@ -599,7 +603,7 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         events.append(Event(type=m["type"], t_s=float(m["t_s"]) + t_off, params=params))
     if ctl == "prescribed":
         pr = scn.section("prescribed")
-        tab = pr.get("rudder_deg") or _rudder_table_from_log(pr["log"], scn)
+        tab = pr.get("rudder_deg") or presc_table or _rudder_table_from_log(pr["log"], scn)
         events = [e for e in events if e.type not in ("tack", "gybe", "bear_away", "luff_up",
                                                       "course", "heading", "head_to_wind",
                                                       "zigzag", "rudder", "rudder_table",

@@ -192,20 +192,28 @@ class RunLog:
             except OSError as exc:
                 self.tmp.unlink(missing_ok=True)
                 raise output_error(self.mcap_path, exc) from None
-        self.meshes = boat_meshes(setup)
-        self.scene = scene_meshes(self.meshes, sail_sets(setup), setup.sim)  # for the MCAP
-        if self.writer is not None:
-            for name in self.names:
-                self._guarded(self.writer.write_scene, name, 0.0, self.scene)
-        self.live = None
-        if spawn:
-            from yachtsim.logs.rerun_view import LiveView
+            except BaseException:  # Ctrl-C / SIGTERM while opening: nothing to keep
+                self.tmp.unlink(missing_ok=True)
+                raise
+        try:
+            self.meshes = boat_meshes(setup)
+            self.scene = scene_meshes(self.meshes, sail_sets(setup), setup.sim)  # for the MCAP
+            if self.writer is not None:
+                for name in self.names:
+                    self._guarded(self.writer.write_scene, name, 0.0, self.scene)
+            self.live = None
+            if spawn:
+                from yachtsim.logs.rerun_view import LiveView
 
-            self.live = LiveView(tuple(self.names), meshes={n: self.meshes for n in self.names},
-                                 spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
-                                 start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup),
-                                 course=course if course is not None
-                                 else scenario_course(setup, self.origin))
+                self.live = LiveView(tuple(self.names),
+                                     meshes={n: self.meshes for n in self.names},
+                                     spawn=True, origin_lat_deg=lat, origin_lon_deg=lon,
+                                     start_epoch_ns=start_epoch_ns, sail_sets=sail_sets(setup),
+                                     course=course if course is not None
+                                     else scenario_course(setup, self.origin))
+        except BaseException:  # an error, Ctrl-C or SIGTERM before the run: nothing to keep
+            self.discard()
+            raise
 
     def _guarded(self, fn, *args, **kwargs) -> None:
         """Call a writer method; a write error (a full disk) ends the run with one line."""

@@ -210,7 +210,8 @@ def _check(path: str, value: Any, kind: Any, problems: list[str], file: str) -> 
         elif kind == NONNEG and value < 0:
             err("must be at least 0" + (f" and at most {hi:g}{u}" if rng else ""))
         elif not lo <= value <= hi:
-            err(f"must be between {lo:g} and {hi:g}{u}")
+            err(f"must be greater than 0 and at most {hi:g}{u}" if kind == POS and lo <= 0
+                else f"must be between {lo:g} and {hi:g}{u}")
     elif kind == NUM_OR_STR:
         if not (isnum or isinstance(value, str)):
             err("must be a number or a string")
@@ -368,6 +369,14 @@ def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
             problems.append(f"{file}: wind.ramp_kn_per_s = {w['ramp_kn_per_s']!r}: the wind "
                             f"would fall to 0 kn at t = {t0:.1f} s and below it after "
                             "(limit the ramp with wind.ramp_end_s)")
+    shifts = [x for x in w.get("shifts", []) or [] if isinstance(x, dict)]
+    level = w.get("tws_kn", 12.0)
+    for i, sh in sorted(enumerate(shifts), key=lambda x: x[1].get("t_s", 0.0)):
+        level += sh.get("dtws_kn", 0.0)
+        if level < 0:
+            problems.append(f"{file}: wind.shifts[{i}].dtws_kn = {sh.get('dtws_kn')!r}: the "
+                            f"wind would fall below 0 kn ({level:g} kn after this shift)")
+            break
     if dur is not None:
         for k in ("prescribed",):
             ps = data.get(k, {}).get("start_s") if isinstance(data.get(k), dict) else None

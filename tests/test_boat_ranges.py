@@ -124,7 +124,7 @@ IMPOSSIBLE = [  # (boat, path, value, fragment of the message)
     (FOILER, ("rudders", 0, "span_m"), 115.0, "must be between 0.05 and 8 m"),
     (FOILER, ("rig", "p_m"), 30.2, "must be at most 3.5 x the waterline length"),
     (CLASS40, ("spinnakers", 0, "area_m2"), 2900.0, "must be at most 6 x ISP x max(J, SPL, TPS)"),
-    (IMOCA, ("crew", "weight_kg"), 6000.0, "must be between 0 and 4000 kg"),
+    (IMOCA, ("crew", "weight_kg"), 6000.0, "must be between 30 and 4000 kg"),
     (MAXI, ("keel", "span_m"), 7.9, "must not exceed hull.draft_max_m"),
 ]
 

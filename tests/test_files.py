@@ -210,5 +210,20 @@ def test_stale_parts_of_dead_processes(tmp_path: Path) -> None:
     dead.write_text("x")
     (tmp_path / ".c.rrd.999999999.abcdef.part").write_text("x")
     assert files.part_target(dead) == (tmp_path / "b.mcap", 999999999)
+    digits = tmp_path / ".run.mcap.4242.123456.part"  # a random token of digits only
+    assert files.part_target(digits) == (tmp_path / "run.mcap", 4242)
+    assert files.part_target(tmp_path / ".run.mcap.4242.part") == (tmp_path / "run.mcap", 4242)
     assert files.stale_parts(tmp_path, ".mcap") == [dead]
     assert len(files.stale_parts(tmp_path)) == 2
+
+
+def test_writing_an_output_removes_its_own_stale_temporaries(tmp_path: Path) -> None:
+    stale_json = tmp_path / ".p.json.999999999.abcdef.part"
+    stale_mcap = tmp_path / ".r.mcap.999999999.abcdef.part"
+    other = tmp_path / ".q.json.999999999.abcdef.part"
+    for f in (stale_json, stale_mcap, other):
+        f.write_text("half")
+    write_text_atomic(tmp_path / "p.json", "{}")
+    write_text_atomic(tmp_path / "r.mcap", "x")
+    assert not stale_json.exists()  # useless: removed
+    assert stale_mcap.exists() and other.exists()  # recoverable / another output's

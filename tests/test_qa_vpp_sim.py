@@ -41,7 +41,7 @@ SCENARIOS = [
      "initial.twa_deg = 200: must be between -180 and 180"),
     ("trim flat 3", "auto = true", "auto = false\nflat = 3", "trim.flat = 3: must be between"),
     ("gate pct 195", "speed_recovered_pct = 95.0", "speed_recovered_pct = 195.0",
-     "gates.speed_recovered_pct = 195.0: must be between 0 and 100"),
+     "gates.speed_recovered_pct = 195.0: must be greater than 0 and at most 100 %"),
     ("steady in no wind", "tws_kn = 12.0", "tws_kn = 0.0",
      "initial.mode = 'steady' with wind.tws_kn = 0"),
     ("unknown sail set", 'sail_set = "main+jib"', 'sail_set = "main+genoa"',

@@ -207,7 +207,7 @@ def test_chunked_grid_matches_one_batch_and_reports_progress():
 def test_json_round_trip(polar):
     from yachtsim.vpp.polar import Polar
 
-    d = polar.to_json_dict()
+    d = polar.to_json_dict(timings=True)
     q = Polar.from_json_dict(d)
     assert np.allclose(q.speed_kn, polar.speed_kn)
     assert q.sail == polar.sail and q.beat_sail == polar.beat_sail

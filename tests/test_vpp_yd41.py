@@ -14,7 +14,7 @@ BOAT = str(Path(__file__).parents[1] / "scenarios" / "boats" / "yd41.toml")
 
 @pytest.fixture(scope="module")
 def polar_json(tmp_path_factory):
-    """`yachtsim polar yd41.toml --json --check-optimality` on the default ORC grid."""
+    """`yachtsim polar yd41.toml --json --check-optimality --timings` on the ORC grid."""
     import contextlib
     import io
 
@@ -22,7 +22,7 @@ def polar_json(tmp_path_factory):
 
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        rc = main(["polar", BOAT, "--json", "--check-optimality"])
+        rc = main(["polar", BOAT, "--json", "--check-optimality", "--timings"])
     d = json.loads(buf.getvalue())
     d["_rc"] = rc
     return d

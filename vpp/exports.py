@@ -204,9 +204,10 @@ def orc_data_vpp(p: Polar) -> dict[str, Any]:
     return d
 
 
-def certificate_text(p: Polar, h: dict[str, Any]) -> str:
+def certificate_text(p: Polar, h: dict[str, Any], timings: bool = False) -> str:
     """Text certificate: Table 8.1 (velocities), 8.2 (time allowances, selected courses),
-    8.3 (single-number options) and the other chapter-8 figures."""
+    8.3 (single-number options) and the other chapter-8 figures. ``timings``: add the compute
+    time (without it identical solves give identical bytes)."""
     tws = p.tws_kn
     w = 8
     lab = 22
@@ -264,7 +265,7 @@ def certificate_text(p: Polar, h: dict[str, Any]) -> str:
     nnc = p.n_not_converged
     out.append("")
     out.append(f"{nnc} point(s) did not converge" + (" (marked nc)" if nnc else "")
-               + f"; compute {p.compute_s:.3f} s")
+               + (f"; compute {p.compute_s:.3f} s" if timings else ""))
     return "\n".join(out) + "\n"
 
 

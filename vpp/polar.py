@@ -67,7 +67,9 @@ class Polar:
                    + (~self.run_converged).sum())
 
     # -- JSON --------------------------------------------------------------------------------
-    def to_json_dict(self) -> dict[str, Any]:
+    def to_json_dict(self, timings: bool = False) -> dict[str, Any]:
+        """The JSON form. ``timings``: include ``compute_s`` (a wall-clock figure; without it
+        identical solves give identical bytes)."""
         def grid_list(a: Arr) -> list[list[float | None]]:
             return [[_f(v) for v in row] for row in np.asarray(a)]
 
@@ -107,7 +109,8 @@ class Polar:
             d["run_vmg_by_sail_kn"] = {n: [_f(v) for v in self.run_vmg_by_sail_kn[i]]
                                        for i, n in enumerate(self.sail_sets)}
         d["n_not_converged"] = self.n_not_converged
-        d["compute_s"] = _f(self.compute_s)
+        if timings:
+            d["compute_s"] = _f(self.compute_s)
         d.update({k: v for k, v in self.meta.items() if k not in d})
         return d
 
@@ -194,12 +197,13 @@ class Polar:
 
     @classmethod
     def load(cls, path: str | Path) -> Polar:
+        from yachtsim.forces.files import read_user_text
+
         p = Path(path)
+        text = read_user_text(p, "polar file", ".json")  # a regular file within its cap
         try:
-            d = json.loads(p.read_text())
-        except FileNotFoundError:
-            raise UserError(f"{p}: no such file") from None
-        except (OSError, json.JSONDecodeError) as exc:
+            d = json.loads(text)
+        except (json.JSONDecodeError, RecursionError) as exc:
             raise UserError(f"{p}: not a JSON file: {exc}") from None
         if not isinstance(d, dict):
             raise UserError(f"{p}: not a yachtsim polar (expected a JSON object)")

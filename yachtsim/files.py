@@ -27,7 +27,9 @@ the final name; on any failure the temporary file is removed and one line says w
 read-only folder, a parent that is a file, a full disk). ``exclusive=True`` never replaces an
 existing file: the next free name ``NAME-1``, ``NAME-2`` ... is taken (default output names:
 two runs started in the same second each keep their log). :func:`stale_parts` lists temporary
-files left by processes that no longer exist (a SIGKILL, a power cut).
+files left by processes that no longer exist (a SIGKILL, a power cut); writing an output
+removes its own stale ones, except MCAP logs, which ``yachtsim recover`` can still read (the
+run command names them instead).
 
 Caps (:data:`CAPS`): boat, scenario, mapping and offsets files 4 MiB (the largest shipped boat
 file is 4 kB; an ORC offsets file of 180 stations x 180 points is about 1 MB; a scenario with
@@ -64,7 +66,7 @@ CAPS: dict[str, int] = {
 }
 DEFAULT_CAP = 4 * MiB
 PART_SUFFIX = ".part"
-_PART_RE = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)(?:\.[0-9a-f]+)?\.part$")
+_PART_RE = re.compile(r"^\.(?P<name>.+?)\.(?P<pid>\d+)(?:\.[0-9a-f]{6})?\.part$")
 
 
 def cap_for(what: str) -> int:
@@ -363,6 +365,7 @@ def write_atomic(path: str | os.PathLike[str], writer: Callable[[Path], None], *
     the temporary file never outlives a failure, an exception or Ctrl-C."""
     p = Path(path)
     check_not_input(p, error)
+    remove_stale_parts(p)
     tmp = create_temp(p, error)
     try:
         try:
@@ -411,6 +414,22 @@ def part_target(part: str | os.PathLike[str]) -> tuple[Path, int] | None:
     if m is None:
         return None
     return p.with_name(m.group("name")), int(m.group("pid"))
+
+
+def remove_stale_parts(path: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary files of ``path`` that killed processes left (they can never be
+    finished), except MCAP logs, which ``yachtsim recover`` can still read; returns them."""
+    p = Path(path)
+    if p.suffix.lower() == ".mcap":
+        return []
+    gone = []
+    for part in stale_parts(p.parent if str(p.parent) else Path(".")):
+        t = part_target(part)
+        if t is not None and t[0].name == p.name:
+            with contextlib.suppress(OSError):
+                part.unlink()
+                gone.append(part)
+    return gone
 
 
 def stale_parts(folder: str | os.PathLike[str], suffix: str = "") -> list[Path]:

@@ -244,7 +244,7 @@ class Crew:
 
     weight_kg: float | None = param("total crew weight (None: ORC eq. 4.1, "
                                     "25.8 LSM0^1.4262, at most half the light displacement)",
-                                    "kg", None, min=0.0, max=4000.0)
+                                    "kg", None, min=30.0, max=4000.0)
     body_weight_kg: float = param("average crew body weight", "kg", 89.0, min=30.0, max=150.0)
     arm_m: float | None = param("crew righting arm on the rail (None: from the beam)", "m",
                                 None, min=0.0, max=8.0)

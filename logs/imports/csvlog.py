@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import math
-import tomllib
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta, timezone
 from importlib import resources
@@ -87,10 +86,9 @@ def _parse_offset(text: str, where: str) -> float:
 
 def parse_mapping(text: str, source: str) -> CsvMapping:
     """Parse a mapping TOML text; problems raise ImportSetupError, one line each."""
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ImportSetupError(f"{source}: not valid TOML: {exc}") from None
+    from yachtsim import files
+
+    doc = files.parse_toml(text, source, error=ImportSetupError)  # deep nesting: one line
     problems: list[str] = []
     tm = doc.get("time", {})
     if not isinstance(tm, dict) or "column" not in tm:

@@ -26,6 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def summary(path: str) -> dict[str, Any]:
     """The derived summary of a boat file (plain data, SI units with unit suffixes)."""
     from yachtsim.forces.boat import crew_weight_kg, hull_parameters, load_boat
+    from yachtsim.forces.boat.validate import warnings_for
 
     boat = load_boat(path)
     hp = hull_parameters(boat)
@@ -52,6 +53,7 @@ def summary(path: str) -> dict[str, Any]:
         "crew_weight_kg": crew_weight_kg(boat, hp),
         "sail_areas_m2": areas,
         "notes": list(hp.notes) + notes,
+        "warnings": warnings_for(boat, str(path)),
     }
 
 

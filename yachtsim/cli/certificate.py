@@ -26,6 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true",
                    help="print {polar, handicap} as one JSON object")
     p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.add_argument("--timings", action="store_true",
+                   help="also report the compute time (on stderr, and as polar.compute_s in "
+                   "--json); without it identical runs give identical bytes")
     p.set_defaults(func=run)
 
 
@@ -50,8 +53,10 @@ def run(args: argparse.Namespace) -> int:
     text = certificate_text(p, h)
     if args.output:
         write_text_atomic(args.output, text)
+    if args.timings:
+        print(f"yachtsim: compute {p.compute_s:.3f} s", file=sys.stderr)
     if args.json:
-        print_json({"polar": p.to_json_dict(), "handicap": h})
+        print_json({"polar": p.to_json_dict(timings=args.timings), "handicap": h})
     elif not args.output:
         sys.stdout.write(text)
     return 0 if p.n_not_converged == 0 else 1

@@ -11,6 +11,7 @@ at ``--leeway-deg``.
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
 
 from yachtsim.cli.common import add_rr_option, add_sea_option
@@ -90,6 +91,9 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     if args.leeway_deg is not None and not (math.isfinite(args.leeway_deg)
                                             and abs(args.leeway_deg) <= 90.0):
         raise UserError(f"--leeway-deg = {args.leeway_deg}: allowed -90.0 .. 90.0")
+    from yachtsim.cli.common import warn_if_radians
+
+    warn_if_radians([args.twa_deg], "--twa-deg")
     boat = load_boat(args.boat)
     hyd = build_hydro(boat, rr_method=args.rr_method, sea=args.sea or "orc")
     vs = args.speed_kn * KNOT
@@ -207,7 +211,8 @@ def run(args: argparse.Namespace) -> int:
     b = out["body_model"]
     print(f"  body model at leeway {b['leeway_deg']:.2f} deg: F = "
           + ", ".join(f"{x:.0f}" for x in b["F_N"]) + " N, M = "
-          + ", ".join(f"{x:.0f}" for x in b["M_Nm"]) + f" N m, CLR {b['clr_x_m']:.2f} m aft FP"
+          + ", ".join(f"{x:.0f}" for x in b["M_Nm"]) + " N m, CLR "
+          + (f"{b['clr_x_m']:.2f} m aft FP" if math.isfinite(b["clr_x_m"]) else "n/a (no lift)")
           + f" ({b['frame']})")
     for n in out.get("notes", []) + hy["notes"] + hy["dsyhs_validity"]:
         print(f"  note: {n}")

@@ -49,6 +49,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--check-optimality", action="store_true",
                    help="also perturb FLAT/REEF/crew at every optimum and report the gain")
     p.add_argument("--json", action="store_true", help="print the polar as one JSON object")
+    p.add_argument("--timings", action="store_true",
+                   help="also report the compute time (on stderr, and as compute_s in --json); "
+                   "without it identical runs give identical bytes")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=run)
 
@@ -65,7 +68,7 @@ def table_text(p: Any) -> str:
 
     text = certificate_text(p, compute_handicaps(p))
     return text.split("Time Allowances")[0].rstrip() + "\n" + \
-        f"{p.n_not_converged} point(s) not converged; compute {p.compute_s:.3f} s\n"
+        f"{p.n_not_converged} point(s) not converged\n"
 
 
 OUTPUT_KINDS = ((".json", "polar JSON"), (".csv", "CSV table"), (".pol", "router polar"),
@@ -183,8 +186,10 @@ def run(args: argparse.Namespace) -> int:
                      verify=check_rrd)
     for line in not_converged_lines(p):
         print(line, file=sys.stderr)
+    if args.timings:
+        print(f"yachtsim: compute {p.compute_s:.3f} s", file=sys.stderr)
     if args.json:
-        print_json(p.to_json_dict())
+        print_json(p.to_json_dict(timings=args.timings))
     elif outs:
         for o in outs:
             print(f"wrote {o} ({_kind(o)})")

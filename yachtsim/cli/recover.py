@@ -36,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from yachtsim.logs.outputs import check_mcap
 
     src = Path(args.part)
-    files.check_input(src, "log", ".part or .mcap", error=UserError)
+    files.check_input(src, "log file", ".part or .mcap", error=UserError)
     exclusive = False
     if args.output:
         out = check_output_path(args.output, args.force, [src])
