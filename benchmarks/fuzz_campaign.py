@@ -448,9 +448,9 @@ def gen_options() -> list[dict]:
         add("polar-tws", ["polar", yd, "--tws-kn", v, "--twa-deg", "60"], refuse=v != "0")
         add("polar-twa", ["polar", yd, "--tws-kn", "10", "--twa-deg", v],
             refuse=v not in ("0", "-5"))
-    for v in ("nan", "inf", "1e-9", "1e308", "-1"):
+    for v in ("nan", "inf", "1e-9", "1e308", "-1"):  # 1e-9 kn: allowed, with a note
         add("forces-speed", ["forces", yd, "--tws-kn", "12", "--twa-deg", "45", "--speed-kn", v,
-                             "--heel-deg", "20"])
+                             "--heel-deg", "20"], refuse=None if v == "1e-9" else True)
     for opt, v in (("--dt", "1e-9"), ("--dt", "nan"), ("--realtime", "1e-9"),
                    ("--realtime", "nan"), ("--members", str(10**12)), ("--members", "0"),
                    ("--dt", "1e-5")):

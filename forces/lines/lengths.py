@@ -29,14 +29,23 @@ waterline ends (inserted as zero-area stations) and integrated on a fine grid.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from yachtsim.forces.errors import UserError
 from yachtsim.forces.lines.hydrostatics import Plane, waterline_ends, with_ends
 from yachtsim.forces.lines.sections import attenuated, clip_moments, dense
 from yachtsim.forces.lines.stripping import StrippedHull
 
 LSM_K = 3.9232
+
+
+def _no_hull(what: str) -> UserError:
+    """A hull with no immersed section at the plane (a degenerate offsets file that passed
+    the reader's checks): one line instead of a division by zero."""
+    return UserError(f"lines processing: {what}: no part of the canoe body is below this "
+                     "waterline (check the offsets file: half-breadths, units, station order)")
 
 
 def _simpson(f: np.ndarray, x: np.ndarray) -> float:
@@ -60,6 +69,8 @@ def lsm(sh: StrippedHull, plane: Plane, t: float, lsm0: float, a: float = 10.0,
     xd, vd = dense(v, xs, 16)
     s5 = np.maximum(vd, 0.0) ** t
     m0 = _simpson(s5, xd)
+    if not (math.isfinite(m0) and m0 > 0.0):
+        raise _no_hull("LSM")
     mean = _simpson(xd * s5, xd) / m0
     if l_exp == 2.0:
         var = _simpson((xd - mean) ** 2 * s5, xd) / m0
@@ -90,10 +101,15 @@ def beam_depth(sh: StrippedHull, plane: Plane, lsm0: float) -> BeamDepth:
     xd, d0 = dense(v0, xs, 16)
     _, d2 = dense(v2, xs, 16)
     _, da1 = dense(va1, xs, 16)
-    b = 3.45 * np.sqrt(2.0 * _simpson(d2, xd) / _simpson(d0, xd))
+    m0 = _simpson(d0, xd)
+    if not (math.isfinite(m0) and m0 > 0.0):
+        raise _no_hull("the effective beam B")
+    b = 3.45 * np.sqrt(max(2.0 * _simpson(d2, xd) / m0, 0.0))
     # the maxima: spline peak near the largest station, never below the largest station
     ams1 = float(max(da1.max(), a1.max()))
     ams2 = float(max(d0.max(), i0.max()))
+    if not (b > 0.0 and ams2 > 0.0):
+        raise _no_hull("the effective depth T")
     t = 2.07 * ams2 / b
     return BeamDepth(b_eff_m=float(b), t_eff_m=float(t), btr=float(b / t), ams1_m2=ams1,
                      ams2_m2=ams2, x_ams1_m=float(xd[int(np.argmax(da1))]))
