@@ -172,9 +172,9 @@ def test_run_on_a_full_disk_keeps_no_partial_log(tmp_path, capsys, monkeypatch):
     real = shutil.disk_usage
     calls = {"n": 0}
 
-    def filling(path):  # room for the first flushes, then full
+    def filling(path):  # room when the log is opened, full at its first flush
         calls["n"] += 1
-        return real(path) if calls["n"] < 3 else usage(1 << 30, 1 << 30, 1000)
+        return real(path) if calls["n"] < 2 else usage(1 << 30, 1 << 30, 1000)
 
     scn = _short_scenario(tmp_path, duration=3.0)
     monkeypatch.setattr(shutil, "disk_usage", filling)
@@ -306,7 +306,7 @@ def test_sigkill_leaves_a_part_that_recover_turns_into_a_log(tmp_path, capsys):
     from yachtsim.logs.outputs import mcap_complete
 
     proc, out = _start_run(tmp_path)
-    part = _wait_for_part(tmp_path, proc, 60_000)  # a few complete (compressed) chunks
+    part = _wait_for_part(tmp_path, proc, 250_000)  # the meshes' chunks and state chunks
     proc.kill()
     proc.communicate(timeout=60)
     assert not out.exists()
