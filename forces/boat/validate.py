@@ -186,14 +186,23 @@ def _stability_checks(boat: Boat, err) -> None:
                     f"{disp * 9.80665 * beam:.4g} N m (a righting arm longer than the beam)")
 
 
+def floating_mass_kg(boat: Boat) -> tuple[float, float] | None:
+    """(seawater mass of the canoe body and appendages, appendage volume m^3) when the file
+    gives ``hull.volume_m3``, else None."""
+    if boat.hull.volume_m3 is None:
+        return None
+    vapp = appendage_volume_m3(boat)
+    return RHO_WATER * (boat.hull.volume_m3 + vapp), vapp
+
+
 def _mass_checks(boat: Boat, err) -> None:
     h = boat.hull
     m = boat.mass.mass_kg
     vapp = appendage_volume_m3(boat)
-    if m is not None and h.volume_m3 is not None:
-        floating = RHO_WATER * (h.volume_m3 + vapp)
-        ratio = m / floating
-        if not 1.0 / MASS_ERROR_FACTOR <= ratio <= MASS_ERROR_FACTOR:
+    fl = floating_mass_kg(boat)
+    if m is not None and fl is not None:
+        floating = fl[0]
+        if not 1.0 / MASS_ERROR_FACTOR <= m / floating <= MASS_ERROR_FACTOR:
             err("mass.mass_kg", m, f"does not float on the hull: hull.volume_m3 = "
                 f"{h.volume_m3:g} m^3 plus {vapp:.3g} m^3 of appendages displace "
                 f"{floating:.0f} kg of seawater (allowed {floating / MASS_ERROR_FACTOR:.0f} .. "
@@ -389,9 +398,9 @@ def warnings_for(boat: Boat, file: str) -> list[str]:
     out: list[str] = []
     h = boat.hull
     m = boat.mass.mass_kg
-    vapp = appendage_volume_m3(boat)
-    if m is not None and h.volume_m3 is not None:
-        floating = RHO_WATER * (h.volume_m3 + vapp)
+    fl = floating_mass_kg(boat)
+    if m is not None and fl is not None:
+        floating, vapp = fl
         ratio = m / floating
         if abs(ratio - 1.0) > MASS_WARN_FRACTION and \
                 1.0 / MASS_ERROR_FACTOR <= ratio <= MASS_ERROR_FACTOR:

@@ -54,35 +54,29 @@ def _hint(kind: str, text: str) -> str:
     return f"{mean}(shipped: {', '.join(names)}; `yachtsim {kind}s` lists them)"
 
 
-def boat_arg(text: str) -> str:
-    """argparse type of a BOAT argument: a path, or the name of a shipped boat."""
+def _shipped_arg(text: str, kind: str) -> str:
+    """A path that exists as given; else the shipped file of that name; else (a name that is
+    no path) one argparse error with the closest name."""
     from pathlib import Path
 
     if Path(text).exists():
         return text
-    from yachtsim.scenarios import find_boat
+    from yachtsim.scenarios import find_boat, find_scenario
 
-    found = find_boat(text)
+    found = (find_boat if kind == "boat" else find_scenario)(text)
     if found is not None:
         return str(found)
     if "/" not in text and "\\" not in text and not text.endswith(".toml"):
-        raise argparse.ArgumentTypeError(f"{text!r}: no such boat file or shipped boat; "
-                                         + _hint("boat", text))
+        raise argparse.ArgumentTypeError(f"{text!r}: no such {kind} file or shipped {kind}; "
+                                         + _hint(kind, text))
     return text
+
+
+def boat_arg(text: str) -> str:
+    """argparse type of a BOAT argument: a path, or the name of a shipped boat."""
+    return _shipped_arg(text, "boat")
 
 
 def scenario_arg(text: str) -> str:
     """argparse type of a SCENARIO argument: a path, or the name of a shipped scenario."""
-    from pathlib import Path
-
-    if Path(text).exists():
-        return text
-    from yachtsim.scenarios import find_scenario
-
-    found = find_scenario(text)
-    if found is not None:
-        return str(found)
-    if "/" not in text and "\\" not in text and not text.endswith(".toml"):
-        raise argparse.ArgumentTypeError(f"{text!r}: no such scenario file or shipped "
-                                         "scenario; " + _hint("scenario", text))
-    return text
+    return _shipped_arg(text, "scenario")
