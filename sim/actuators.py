@@ -26,7 +26,7 @@ NAMES = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant")
 class ActuatorSpec:
     lo: float
     hi: float
-    rate: float  # per second
+    rate: float | NDArray  # per second (an (n,) array: one per ensemble member)
     lag_s: float
 
 
@@ -66,7 +66,12 @@ def _table(specs: dict[str, ActuatorSpec], dt: float) -> tuple:
         names = tuple(n for n in NAMES if n in specs)
         lo = np.array([specs[n].lo for n in names])[:, None]
         hi = np.array([specs[n].hi for n in names])[:, None]
-        lim = np.array([specs[n].rate * dt for n in names])[:, None]
+        rates = [np.asarray(specs[n].rate, float) * dt for n in names]
+        if all(r.ndim == 0 for r in rates):
+            lim = np.array(rates)[:, None]
+        else:  # a rate per ensemble member ([ensemble] rudder_rate_deg_s): (k, n)
+            width = max(r.size for r in rates)
+            lim = np.stack([np.broadcast_to(r, (width,)) for r in rates])
         k = np.array([1.0 - math.exp(-dt / specs[n].lag_s) if specs[n].lag_s > 0 else 1.0
                       for n in names])[:, None]
         tab = (specs, names, lo, hi, lim, k)
@@ -90,7 +95,7 @@ def advance(specs: dict[str, ActuatorSpec], act: dict[str, NDArray],
             s = specs[name]
             c = np.clip(cmd.get(name, a), s.lo, s.hi)
             kk = 1.0 - math.exp(-dt / s.lag_s) if s.lag_s > 0 else 1.0
-            da = np.clip((c - a) * kk, -s.rate * dt, s.rate * dt)
+            da = np.clip((c - a) * kk, -np.asarray(s.rate) * dt, np.asarray(s.rate) * dt)
             out[name] = np.clip(a + da, s.lo, s.hi)
         return out
     a = np.array([act[nm] for nm in names], dtype=float)

@@ -485,6 +485,12 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         if ens.get("turn_rate_deg_s"):
             lo, hi = ens["turn_rate_deg_s"]
             turn_rate = rng.uniform(lo, hi, members) * DEG
+    member_gains: dict[str, NDArray] = {}  # autopilot gains and rudder rate per member
+    if members > 1:
+        for key in ("kp", "ki", "kd", "rudder_rate_deg_s"):
+            if ens.get(key):
+                lo, hi = ens[key]
+                member_gains[key] = rng.uniform(lo, hi, members)
     wsec = scn.section("wind")
     wind = wind_from_section(wsec, scn.seed, scn.duration_s)
     csec = scn.section("current")
@@ -570,9 +576,9 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                 polar = np.full(members, np.nan)
     # controller
     asec = scn.section("autopilot")
-    gains = AutopilotGains(kp=float(asec.get("kp", AutopilotGains.kp)),
-                           ki=float(asec.get("ki", AutopilotGains.ki)),
-                           kd=float(asec.get("kd", AutopilotGains.kd)),
+    gains = AutopilotGains(kp=member_gains.get("kp", float(asec.get("kp", AutopilotGains.kp))),
+                           ki=member_gains.get("ki", float(asec.get("ki", AutopilotGains.ki))),
+                           kd=member_gains.get("kd", float(asec.get("kd", AutopilotGains.kd))),
                            turn_rate_deg_s=float(asec.get("turn_rate_deg_s", 10.0)),
                            turn_accel_deg_s2=float(asec.get("turn_accel_deg_s2", 6.0)),
                            u_ref_ms=float(np.nanmean(polar)) if np.any(np.isfinite(polar))
@@ -587,6 +593,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
         prop = "rate" if prop == "rate" else "lag_s"
         v = float(val) * (DEG if name in ("rudder", "tab") and prop == "rate" else 1.0)
         over.setdefault(name, {})[prop] = v
+    if "rudder_rate_deg_s" in member_gains:
+        over.setdefault("rudder", {})["rate"] = member_gains["rudder_rate_deg_s"] * DEG
     auto = bool(tsec.get("auto", True))
     table = trim_table_for(boat, tws0, _sea(dyn), sail_set=max(sail_idx, 0)) \
         if auto and am is not None and tws0 > 0.1 else (default_table() if auto else None)

@@ -48,9 +48,10 @@ V_MIN_MS = 0.3
 
 @dataclass(frozen=True)
 class AutopilotGains:
-    kp: float = 1.3  # rad rudder per rad of heading error
-    ki: float = 0.15  # 1/s
-    kd: float = 2.5  # s
+    # (floats, or (n,) arrays: one per ensemble member, [ensemble] kp / ki / kd)
+    kp: float | NDArray = 1.3  # rad rudder per rad of heading error
+    ki: float | NDArray = 0.15  # 1/s
+    kd: float | NDArray = 2.5  # s
     turn_rate_deg_s: float = 10.0
     turn_accel_deg_s2: float = 6.0
     u_ref_ms: float = 3.0

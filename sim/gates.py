@@ -66,19 +66,33 @@ def distance_lost(setup, rec: dict[str, NDArray]) -> dict[str, NDArray]:
 
 
 def target_twa_deg(setup) -> NDArray:
-    """The TWA (deg, signed, wrapped) the autopilot holds at the end of the run per member;
-    NaN for members steered otherwise (heading mode, fixed or prescribed rudder)."""
+    """The TWA (deg, signed, wrapped) the run steers for at its end, per member: the one the
+    autopilot holds; steered otherwise (a prescribed rudder) the target of the scenario's
+    first tack, gybe or course change (the mirror of the initial TWA unless it gives one);
+    else NaN (heading mode, a fixed rudder)."""
     sim = setup.sim
     ap = sim.autopilot
     on = (ap.mode == 0) & (sim.cs.mode == 0)
-    return np.where(on, wrap_pi(ap.target) / DEG, np.nan)
+    out = np.where(on, wrap_pi(ap.target) / DEG, np.nan)
+    m = next((m for m in setup.scenario.manoeuvres if m["type"] in STEERING_EVENTS), None)
+    if m is not None and not on.all():
+        twa0 = setup.twa0_rad / DEG
+        mag = np.abs(twa0) if m.get("twa_deg") is None else abs(float(m["twa_deg"]))
+        side = np.sign(twa0) * (-1.0 if m["type"] in ("tack", "gybe") else 1.0)
+        out = np.where(on, out, side * mag)
+    return out
 
 
-def _first_steering_event(setup):
+def _first_steering_time(setup) -> NDArray | None:
+    """Per member: the time of the first tack / gybe / course change (autopilot event, or the
+    scenario's manoeuvre under a prescribed rudder), None without one."""
     for ev in setup.sim.events:
         if ev.type in STEERING_EVENTS:
-            return ev
-    return None
+            return np.broadcast_to(np.asarray(ev.t_s, float), (setup.sim.n,))
+    m = next((m for m in setup.scenario.manoeuvres if m["type"] in STEERING_EVENTS), None)
+    if m is None:
+        return None
+    return np.full(setup.sim.n, float(m["t_s"]))
 
 
 def _gate(value: Any, limit: Any, passed: Any, kind: str) -> dict[str, Any]:
@@ -238,11 +252,11 @@ def _overshoot_settle(setup, rec: dict[str, NDArray], tgt: NDArray
     (:func:`yachtsim.sim.manoeuvre_table.manoeuvre_metrics`), per member."""
     from yachtsim.sim.manoeuvre_table import manoeuvre_metrics
 
-    ev = _first_steering_event(setup)
+    t_ev = _first_steering_time(setup)
     n = rec["t_s"].shape[1]
     ov = np.full(n, np.inf)
     st = np.full(n, np.inf)
-    if ev is None:
+    if t_ev is None:
         return ov, st
     t = rec["t_s"][:, 0]
     for j in range(n):
@@ -252,7 +266,7 @@ def _overshoot_settle(setup, rec: dict[str, NDArray], tgt: NDArray
                               rec["speed_kn"][:, j], rec["heel_deg"][:, j],
                               rec["rudder_deg"][:, j], rec["north_m"][:, j],
                               rec["east_m"][:, j], rec["vn_ms"][:, j], rec["ve_ms"][:, j],
-                              rec["twd_deg"][:, j], float(np.asarray(ev.t_s)[j]),
+                              rec["twd_deg"][:, j], float(t_ev[j]),
                               setup.dyn.hp.loa_m, target_twa_deg=float(tgt[j]),
                               band_deg=SETTLE_BAND_DEG)
         ov[j] = np.inf if np.isnan(m["overshoot_deg"]) else m["overshoot_deg"]
@@ -261,20 +275,34 @@ def _overshoot_settle(setup, rec: dict[str, NDArray], tgt: NDArray
 
 
 def _zigzag_overshoot(setup, t: NDArray, twa: NDArray) -> NDArray:
-    """Largest overshoot (deg) of abs(TWA) past the zig-zag's switching angles, over every
-    half cycle; inf for a member that did not complete its cycles."""
-    sim = setup.sim
-    zz = sim.cs.zz
-    lo, hi = zz["low"] / DEG, zz["high"] / DEG
+    """Largest overshoot (deg) of abs(TWA) past the zig-zag's switching angles over the
+    zig-zag; infinite (JSON null) for a member whose trace does not show every cycle (the
+    switching angles reached alternately, 2 x cycles times: counted on the track, so a
+    prescribed rudder is measured the same way)."""
+    m = next((m for m in setup.scenario.manoeuvres if m["type"] == "zigzag"), None)
     n = twa.shape[1]
-    ev = next((e for e in sim.events if e.type == "zigzag"), None)
     out = np.full(n, np.inf)
-    if ev is None:
+    if m is None:
         return out
-    done = sim.cs.zz_count >= 2 * zz["cycles"]
-    for j in np.flatnonzero(done):
-        a = np.abs(twa[t >= float(np.asarray(ev.t_s)[j]), j])
-        out[j] = max(float(lo - np.min(a)), float(np.max(a) - hi), 0.0)
+    lo, hi = float(m.get("twa_low_deg", 40.0)), float(m.get("twa_high_deg", 50.0))
+    cycles = int(m.get("cycles", 5))
+    t0 = float(m["t_s"])
+    for j in range(n):
+        a = np.abs(twa[t >= t0, j])
+        want_low, count, end = True, 0, a.size
+        for k, v in enumerate(a):
+            if (want_low and v <= lo) or (not want_low and v >= hi):
+                count += 1
+                want_low = not want_low
+                if count == 2 * cycles:
+                    end = k + 1
+                    # the swing after the last switch belongs to the zig-zag too
+                    nxt = np.flatnonzero(np.diff(np.sign(np.diff(a[k:]))) != 0)
+                    end = k + 2 + int(nxt[0]) if nxt.size else a.size
+                    break
+        if count >= 2 * cycles:
+            seg = a[:end]
+            out[j] = max(float(lo - np.min(seg)), float(np.max(seg) - hi), 0.0)
     return out
 
 

@@ -78,7 +78,8 @@ SCHEMA: dict[str, Any] = {
     "outputs": {"rate_hz": POS, "forces": BOOL, "origin_lat_deg": NUM, "origin_lon_deg": NUM},
     "dynamics": {"munk": BOOL, "heave_pitch": BOOL, "flog_cd": NONNEG},
     "ensemble": {"members": INT, "seed": INT, "time_spread_s": PAIR, "turn_rate_deg_s": PAIR,
-                 "tws_sd_pct": NONNEG, "twd_sd_deg": NONNEG, "twa_sd_deg": NONNEG},
+                 "tws_sd_pct": NONNEG, "twd_sd_deg": NONNEG, "twa_sd_deg": NONNEG,
+                 "rudder_rate_deg_s": PAIR, "kp": PAIR, "ki": PAIR, "kd": PAIR},
 }
 SHIFT_KEYS = {"t_s": NUM, "dtwd_deg": NUM, "dtws_kn": NUM, "rise_s": POS}
 
@@ -337,10 +338,16 @@ def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
     members = data.get("ensemble", {}).get("members")
     if members is not None and members < 1:
         problems.append(f"{file}: ensemble.members = {members!r}: must be at least 1")
-    for sec, key in (("ensemble", "time_spread_s"), ("ensemble", "turn_rate_deg_s")):
+    for sec, key in (("ensemble", "time_spread_s"), ("ensemble", "turn_rate_deg_s"),
+                     ("ensemble", "rudder_rate_deg_s"), ("ensemble", "kp"), ("ensemble", "ki"),
+                     ("ensemble", "kd")):
         pr = data.get(sec, {}).get(key)
         if pr is not None and pr[0] > pr[1]:
             problems.append(f"{file}: {sec}.{key} = {pr!r}: must be [lo, hi] with lo <= hi")
+        elif pr is not None and key != "time_spread_s" and pr[0] < 0:
+            problems.append(f"{file}: {sec}.{key} = {pr!r}: must not be negative")
+        elif pr is not None and key in ("turn_rate_deg_s", "rudder_rate_deg_s") and pr[0] <= 0:
+            problems.append(f"{file}: {sec}.{key} = {pr!r}: rates must be greater than 0")
     st = data.get("start", {})
     for end in ("pin", "committee") if st else ():
         given = [k for k in (f"{end}_m", f"{end}_deg") if k in st]

@@ -23,6 +23,7 @@ def scn(data: dict):
     return scenario_from_dict(base, ROOT / "scenarios" / "t.toml")
 
 
+@pytest.mark.slow
 def test_gybe_goes_through_dead_downwind():
     r = execute(setup_scenario(scn({
         "duration_s": 25.0, "wind": {"tws_kn": 12.0},
@@ -31,7 +32,10 @@ def test_gybe_goes_through_dead_downwind():
     twa = r.records["twa_deg"][:, 0]
     assert twa[0] > 140 and twa[-1] < -140
     assert np.all(np.abs(twa) > 120)  # never near head to wind
-    assert r.records["speed_kn"][:, 0].min() > 0.8 * r.records["speed_kn"][0, 0]
+    assert r.records["speed_kn"][:, 0].min() > 0.7 * r.records["speed_kn"][0, 0]
+    # the sails cross over in a few seconds, flogging: a gybe costs 0.2-1 boat lengths
+    # (0.1 with the sails switching sides at once, before)
+    assert 0.2 < r.summary["distance_lost_boat_lengths"][0] < 1.0
 
 
 def test_boat_at_rest_in_the_water_drifts_with_the_current():
@@ -100,3 +104,28 @@ def test_cli_realtime_pacing_and_ensemble_json(tmp_path, capsys):
     assert gv["value"] == pytest.approx(max(obj["per_member"]["gate_values"]["speed_hold_pct"]
                                             ["value"]))
     assert len(obj["per_member"]["gate_values"]["speed_hold_pct"]["passed"]) == 3
+
+
+def test_ensemble_members_vary_rudder_rate_and_autopilot_gains():
+    """[ensemble] rudder_rate_deg_s, kp, ki, kd: one value per member (uniform in [lo, hi],
+    seeded); each member's rudder never moves faster than its own rate."""
+    s = scn({"duration_s": 6.0, "dt_s": 0.05, "wind": {"tws_kn": 12.0},
+             "initial": {"twa_deg": "beat", "sail_set": "main+jib"},
+             "manoeuvres": [{"type": "tack", "t_s": 1.0}],
+             "ensemble": {"members": 3, "seed": 4, "rudder_rate_deg_s": [3.0, 12.0],
+                          "kp": [0.5, 3.0], "ki": [0.0, 0.3], "kd": [1.0, 3.0]}})
+    setup = setup_scenario(s)
+    g = setup.sim.autopilot.g
+    rate = setup.sim.specs["rudder"].rate
+    assert np.shape(g.kp) == (3,) and np.shape(g.kd) == (3,) and np.shape(rate) == (3,)
+    assert len(set(np.round(np.degrees(rate), 6))) == 3
+    assert np.all((np.degrees(rate) >= 3.0) & (np.degrees(rate) <= 12.0))
+    assert np.all((np.asarray(g.kp) >= 0.5) & (np.asarray(g.kp) <= 3.0))
+    r = execute(setup)
+    rud = r.records["rudder_deg"]
+    dt = np.diff(r.records["t_s"][:, 0])[:, None]
+    slew = np.max(np.abs(np.diff(rud, axis=0)) / dt, axis=0)
+    assert np.all(slew <= np.degrees(rate) + 1e-6)
+    assert np.all(slew > 0.9 * np.degrees(rate))  # the tack needs the full rate
+    with pytest.raises(Exception, match="ensemble.kp"):
+        scn({"ensemble": {"members": 2, "kp": [2.0, 1.0]}})

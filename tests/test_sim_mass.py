@@ -163,3 +163,26 @@ def test_added_mass_method_reproduces_the_published_fujin_set():
     assert 0.29 < a["y_vdot_kg"] / m < 0.82
     assert 0.13 < a["k_pdot_kgm2"] / ixx < 0.8
     assert 0.04 < a["x_udot_kg"] / m < 0.13
+
+
+def test_munk_couple_of_the_heeled_double_body():
+    """forces.hydro.added_mass: the canoe body's upright lateral added mass is the
+    simulator's hull sway added mass (one implementation); heeled, the double body is deeper
+    and m_y grows; the couple turns a hull making leeway to starboard on starboard tack (bow to
+    windward). The simulator's Kirchhoff term is off: no added-mass moment without rotation."""
+    from yachtsim.forces.hydro.added_mass import (
+        lateral_added_mass_kg,
+        munk_yaw_moment,
+    )
+    from yachtsim.sim.dynamics import coriolis_exact
+
+    d = dyn()
+    ca = d.hydro_model.canoe_added_mass
+    assert ca.my_upright_kg == pytest.approx(d.mass.parts["hull_sway"][1, 1], rel=1e-9)
+    my = lateral_added_mass_kg(ca, np.radians([0.0, 10.0, 20.0, 30.0]))
+    assert np.all(np.diff(my) > 0) and my[2] > 3 * my[0]
+    # starboard tack: sliding to port (v < 0) -> N > 0
+    assert munk_yaw_moment(ca, 4.0, -0.4, np.radians(-20.0)) > 0
+    assert not d.options.munk
+    nu = np.array([[4.0, -0.4, 0.15, 0.0, 0.0, 0.0]])
+    assert np.allclose(coriolis_exact(d, nu, nu), 0.0)

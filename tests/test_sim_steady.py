@@ -196,3 +196,48 @@ def test_shipped_scenarios_load():
     assert len(names) >= 9
     for p in names:
         load_scenario(p)
+
+
+def test_no_sails_no_hiking():
+    """Paper test 1 (towed, released, no sails): the crew stays on the centreline and the boat
+    upright (it heeled 5.9 deg to windward with the crew on the rail before)."""
+    s = scn({"duration_s": 10.0, "controller": "none", "wind": {"tws_kn": 11.0, "twd_deg": 90.0},
+             "initial": {"mode": "explicit", "speed_kn": 7.0, "heading_deg": 0.0,
+                         "sail_set": "none"}})
+    rec = execute(setup_scenario(s)).records
+    assert np.max(np.abs(rec["crew"])) < 1e-9
+    assert np.max(np.abs(rec["heel_deg"])) < 1.0
+
+
+@pytest.mark.slow
+def test_paper_test_3_stops_near_head_to_wind():
+    """Binns et al. test 3 (luff head to wind, sheets eased): the autopilot knows about
+    sternway, so the boat stops near head to wind (it held -30 deg of rudder going backwards
+    and swung through 180 deg before)."""
+    r = execute(setup_scenario(str(ROOT / "scenarios" / "paper" / "3-luff-head-to-wind.toml"),
+                               dt_s=0.05))
+    twa = r.records["twa_deg"][:, 0]
+    assert abs(twa[-1]) < 15.0
+    hd = np.unwrap(np.radians(r.records["heading_deg"][:, 0]))
+    assert abs(np.degrees(hd[-1] - hd[0])) < 60.0
+    assert r.records["speed_kn"][:, 0].min() > -2.0  # drifts astern slowly, if at all
+    assert all(bool(v.all()) for v in r.gates.values()), r.gates
+
+
+@pytest.mark.slow
+def test_beat_is_the_vmg_optimum_of_the_simulated_model():
+    """"beat" resolves to the VMG optimum of the model the simulator integrates (the VPP's
+    balanced mode, a heading TWA): the simulator's own steady VMG (along the water track) is
+    no better 3 deg either side. No angle is hard-coded: it follows the model."""
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import beat_angle, make_env, steady_state
+
+    boat, dyn = _yd41_dyn()
+    env = make_env(WindField(tws_ms=12 * KNOT), 1)
+    beat = beat_angle(boat, 12 * KNOT, False, 0)
+    vmg = {}
+    for d in (-3.0, 0.0, 3.0):
+        st, info = steady_state(dyn, env, beat + d * DEG, sail_set=0)
+        lee = math.atan2(-st.nu[0, 1] / math.cos(st.eta[0, 3]), st.nu[0, 0])
+        vmg[d] = info.speed_ms[0] * math.cos(beat + d * DEG + lee)
+    assert vmg[0.0] >= vmg[-3.0] and vmg[0.0] >= vmg[3.0]

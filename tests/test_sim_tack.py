@@ -130,3 +130,59 @@ def test_cli_failed_gate_exits_1(tmp_path, capsys):
     gv = obj["gate_values"]["peak_heel_max_deg"]
     assert gv["passed"] is False and gv["limit"] == 1.0 and gv["value"] > 1.0
 
+
+
+def test_auto_trim_holds_the_sails_through_the_tack_and_starts_on_the_table():
+    """The crew does not power up the sails while luffing through a tack (the old ORC-mode
+    table let the reef out from 0.70 to 1.0 in every luff), and a steady start sits on the
+    table: the trim does not move before the manoeuvre."""
+    rec = tack().records
+    t = rec["t_s"][:, 0]
+    pre = t < 8.0
+    for key in ("flat", "reef", "crew"):
+        assert np.ptp(rec[key][pre, 0]) < 1e-6, key
+    f0, r0 = rec["flat"][0, 0], rec["reef"][0, 0]
+    luff = np.abs(rec["awa_deg"][:, 0]) < abs(rec["awa_deg"][0, 0])  # closer than the beat
+    assert luff.sum() > 20
+    assert np.max(rec["reef"][luff, 0]) < r0 + 1e-6
+    assert np.max(rec["flat"][luff, 0]) < f0 + 1e-6
+    # afterwards it follows the apparent wind, at the crew's rates (small changes here)
+    assert np.max(np.abs(rec["flat"][:, 0] - f0)) < 0.05
+    assert np.max(np.abs(rec["reef"][:, 0] - r0)) < 0.05
+    # the crew crosses to the new windward rail (signed: starboard rail +1 -> port rail -1)
+    assert rec["crew"][0, 0] > 0 > rec["crew"][-1, 0]
+
+
+def test_sails_cross_over_in_a_finite_time():
+    """The sails follow the apparent wind across in clip(4 E / AWS, 2, 6) s, flogging while
+    they do (before, they switched sides at once)."""
+    rec = tack().records
+    side = rec["sails_side"][:, 0]
+    t = rec["t_s"][:, 0]
+    assert side[0] == 1.0 and side[-1] == -1.0
+    crossing = t[(np.abs(side) < 0.999)]
+    assert 2.0 - 0.2 <= crossing[-1] - crossing[0] <= 6.0 + 0.2
+
+
+@pytest.mark.slow
+def test_strong_wind_tack_keeps_its_speed_and_settles():
+    """20 kn: the tack keeps at least 55 % of its entry speed (it fell to 25 % with 40 deg of
+    heel before the Munk, restoring, trim and autopilot fixes), no lasting overshoot."""
+    from yachtsim.sim.manoeuvre_table import manoeuvre_table
+
+    (r,) = manoeuvre_table(ROOT / "scenarios" / "boats" / "yd41.toml", (20.0,), ("tack",),
+                           after_s=40.0)
+    assert r["min_speed_pct"] >= 55.0
+    assert r["peak_heel_above_steady_deg"] < 5.0
+    assert r["overshoot_deg"] < 3.0 and r["settle_s"] < 10.0
+
+
+def test_progress_shows_sim_time_and_eta(monkeypatch, capsys):
+    from yachtsim.cli import run as run_cli
+
+    clock = iter([0.0, 3.0, 6.0])
+    monkeypatch.setattr("time.perf_counter", lambda: next(clock))
+    show = run_cli._progress_printer(True, 0.02)
+    show(1000, 4000)  # 3 s of wall for 20 of 80 s simulated
+    err = capsys.readouterr().err
+    assert "sim   20.0 / 80.0 s" in err and "ETA   9.0 s" in err
