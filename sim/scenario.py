@@ -338,16 +338,17 @@ def _check_ranges(data: dict[str, Any], problems: list[str], file: str) -> None:
     members = data.get("ensemble", {}).get("members")
     if members is not None and members < 1:
         problems.append(f"{file}: ensemble.members = {members!r}: must be at least 1")
-    for sec, key in (("ensemble", "time_spread_s"), ("ensemble", "turn_rate_deg_s"),
-                     ("ensemble", "rudder_rate_deg_s"), ("ensemble", "kp"), ("ensemble", "ki"),
-                     ("ensemble", "kd")):
+    for sec, key in (("ensemble", "time_spread_s"), ("ensemble", "rudder_rate_deg_s"),
+                     ("ensemble", "kp"), ("ensemble", "ki"), ("ensemble", "kd")):
         pr = data.get(sec, {}).get(key)
-        if pr is not None and pr[0] > pr[1]:
+        if pr is None:
+            continue  # (turn_rate_deg_s has its own range check below)
+        if pr[0] > pr[1]:
             problems.append(f"{file}: {sec}.{key} = {pr!r}: must be [lo, hi] with lo <= hi")
-        elif pr is not None and key != "time_spread_s" and pr[0] < 0:
-            problems.append(f"{file}: {sec}.{key} = {pr!r}: must not be negative")
-        elif pr is not None and key in ("turn_rate_deg_s", "rudder_rate_deg_s") and pr[0] <= 0:
+        elif key == "rudder_rate_deg_s" and pr[0] <= 0:
             problems.append(f"{file}: {sec}.{key} = {pr!r}: rates must be greater than 0")
+        elif key != "time_spread_s" and pr[0] < 0:
+            problems.append(f"{file}: {sec}.{key} = {pr!r}: must not be negative")
     st = data.get("start", {})
     for end in ("pin", "committee") if st else ():
         given = [k for k in (f"{end}_m", f"{end}_deg") if k in st]
