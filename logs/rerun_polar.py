@@ -277,19 +277,3 @@ def polar_blueprint(polar: Mapping[str, Any] | None = None) -> Any:
                          view("Sail crossover: best sail set by TWA and TWS", "crossover")),
             column_shares=[1, 1]),
         collapse_panels=True)
-
-
-def save_polar_rrd(path: Any, polar: Mapping[str, Any], recording_id: str = "yachtsim-polar"
-                   ) -> Any:
-    """Write a polar .rrd (with its blueprint); returns the path."""
-    from pathlib import Path
-
-    from yachtsim.logs.rerun_view import close_recording, open_recording
-
-    rec = open_recording(path, application_id="yachtsim_polar", recording_id=recording_id,
-                         blueprint=polar_blueprint(polar))
-    try:
-        log_polar(rec, polar)
-    finally:
-        close_recording(rec)
-    return Path(path)

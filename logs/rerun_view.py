@@ -28,7 +28,7 @@ import numpy as np
 from yachtsim.logs.frames import ned_to_geodetic
 from yachtsim.logs.meshes import Mesh
 from yachtsim.logs.rerun_boat import log_boat_columns, log_boat_static, log_water
-from yachtsim.logs.rerun_polar import log_polar, polar_arrays, polar_blueprint, save_polar_rrd
+from yachtsim.logs.rerun_polar import log_polar, polar_arrays, polar_blueprint
 from yachtsim.logs.rerun_tactical import (
     log_marker_style,
     log_tactical_columns,
@@ -321,6 +321,18 @@ def close_recording(rec: Any, timeout_s: float = 2.0) -> None:
         rec.disconnect()
     except Exception:
         pass
+
+
+def save_polar_rrd(path: str | os.PathLike[str], polar: Mapping[str, Any],
+                   recording_id: str = "yachtsim-polar") -> Path:
+    """Write a polar .rrd (`rerun_polar`'s views, with its blueprint); returns the path."""
+    rec = open_recording(path, application_id="yachtsim_polar", recording_id=recording_id,
+                         blueprint=polar_blueprint(polar))
+    try:
+        log_polar(rec, polar)
+    finally:
+        close_recording(rec)
+    return Path(path)
 
 
 def _boat_colour(i: int) -> list[int]:

@@ -249,8 +249,8 @@ def _head_to_wind(twa: NDArray, after: NDArray) -> NDArray:
 def _overshoot_settle(setup, rec: dict[str, NDArray], tgt: NDArray
                       ) -> tuple[NDArray, NDArray]:
     """Overshoot past the target TWA and settle time of the first steering manoeuvre
-    (:func:`yachtsim.sim.manoeuvre_table.manoeuvre_metrics`), per member."""
-    from yachtsim.sim.manoeuvre_table import manoeuvre_metrics
+    (:func:`yachtsim.sim.manoeuvre_metrics.manoeuvre_metrics`), per member."""
+    from yachtsim.sim.manoeuvre_metrics import manoeuvre_metrics
 
     t_ev = _first_steering_time(setup)
     n = rec["t_s"].shape[1]

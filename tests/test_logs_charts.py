@@ -15,9 +15,9 @@ rr = pytest.importorskip("rerun")
 from rrd_read import chunks as _chunks  # noqa: E402
 from rrd_read import column  # noqa: E402
 from yachtsim.logs import chart2d  # noqa: E402
-from yachtsim.logs.rerun_polar import polar_blueprint, polar_bounds, save_polar_rrd  # noqa: E402
+from yachtsim.logs.rerun_polar import polar_blueprint, polar_bounds  # noqa: E402
 from yachtsim.logs.rerun_tactical import beat_angle_deg, true_wind  # noqa: E402
-from yachtsim.logs.rerun_view import save_run_rrd  # noqa: E402
+from yachtsim.logs.rerun_view import save_polar_rrd, save_run_rrd  # noqa: E402
 
 from yachtsim.cli.main import main  # noqa: E402
 

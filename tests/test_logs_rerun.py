@@ -315,7 +315,7 @@ def _documented() -> list[re.Pattern]:
 
 
 def test_docs_name_every_entity(run_rrd, tmp_path: Path) -> None:
-    from yachtsim.logs.rerun_polar import save_polar_rrd
+    from yachtsim.logs.rerun_view import save_polar_rrd
 
     _p, ents = run_rrd
     polar = save_polar_rrd(tmp_path / "p.rrd", {

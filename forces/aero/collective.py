@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from yachtsim.forces import interp
 from yachtsim.forces.aero.coefficients import AWA_GRID_DEG
+from yachtsim.forces.aero.spinnaker_shape import shape_power
 
 if TYPE_CHECKING:  # pragma: no cover
     from yachtsim.forces.aero.model import AeroModel
@@ -194,7 +195,5 @@ def sail_set_coefficients(m: AeroModel, k: np.ndarray, beta_deg: np.ndarray,
 
 def _shape_power(m: AeroModel, k: np.ndarray, b: np.ndarray, aws: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray]:
-    from yachtsim.forces.aero.spinnaker_shape import shape_power
-
     c = m.spi_const[k]  # (N, 4): area, ref_lo, ref_hi, power_k
     return shape_power(c[:, 0], c[:, 1], c[:, 2], c[:, 3], b, aws)

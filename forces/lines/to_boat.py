@@ -24,7 +24,7 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from yachtsim.forces.boat.derive import HullParameters
+from yachtsim.forces.boat.hull_parameters import HullParameters
 from yachtsim.forces.boat.model import Boat
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.lines.draft import mhsd as mhsd_fn

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -80,8 +79,8 @@ def add_rr_option(p: Any, *aliases: str) -> None:
 
 
 def print_json(obj: Any) -> None:
-    json.dump(json_clean(obj), sys.stdout, indent=2, allow_nan=False)
-    sys.stdout.write("\n")
+    """``obj`` as JSON text on stdout (:func:`yachtsim.forces.files.to_json_text`)."""
+    sys.stdout.write(to_json_text(obj))
 
 
 

@@ -22,13 +22,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from yachtsim.cli.common import print_json
+    import sys
+
+    from yachtsim.forces.files import to_json_text
     from yachtsim.scenarios import shipped_boats, shipped_scenarios
 
     items = shipped_boats() if args.listing == "boats" else shipped_scenarios()
     if args.json:
-        print_json({args.listing: [{"name": s.name, "file": str(s.path), "title": s.title,
-                                    "description": s.description} for s in items]})
+        sys.stdout.write(to_json_text({args.listing: [
+            {"name": s.name, "file": str(s.path), "title": s.title,
+             "description": s.description} for s in items]}))
         return 0
     width = max(len(s.name) for s in items)
     for s in items:
