@@ -39,10 +39,16 @@ STATUS_REASONS = {
     "stalled": "every step was clipped at a bound (e.g. it needs heel to windward)",
     "invalid": "the forces were not finite",
     "unstable": "only a statically unstable root (stalled low-speed or past the RM peak)",
-    "no_equilibrium": "drag exceeds drive at every speed and trim tried: too close to the "
-                      "wind for this wind speed",
+    "no_equilibrium": "drag exceeds drive at every speed and trim: too close to the wind "
+                      "for this wind speed",
 }
 """Why a point did not converge, as the CLI prints it."""
+
+VMAX_FN = 2.4
+"""Upper bound of the speed unknown, Fn(LWL) 2.4 (twice the fastest planing monohull's
+Froude number; the hydro curves run to Fn 2.5). It was Fn 1.2: the sportboat (LWL 4.8 m)
+reaching in 25-30 kn sat on it at exactly 16.00 kn with the sails flattened, because more
+power put the root above the bound."""
 
 SPIN_HEEL_START_RAD = 20.5 * DEG
 """Heel at which the spinnaker heel penalty starts (it is 1 % of the weight at 21.5 deg)."""
@@ -96,7 +102,7 @@ class Equilibrium:
         self.spin = np.array([k == KIND_SPINNAKER for k in model.kinds], dtype=bool)
         self.v_scale = hull_speed_ms(model.lwl_m)
         self.weight_N = model.displacement_kg * G
-        vmax = 3.0 * self.v_scale
+        vmax = VMAX_FN * self.v_scale / 0.4  # speed bound of the unknowns (both modes)
         if mode == "orc":
             self.lo = np.array([0.005, 0.0])
             self.hi = np.array([vmax, 1.3])
@@ -278,22 +284,18 @@ class Equilibrium:
             status[conv] = CONVERGED
             done[conv] = True
         if self.mode == "orc":
-            # a statically unstable root is not a sailing state: a speed root where more speed
-            # gives more drive than drag (the stalled low-speed branch), or a heel root where
-            # more heel gives more heeling than righting moment (beyond the RM peak)
-            # (each equation on its own unknown; the coupled 2x2 test would also reject
-            # legitimate points on the spinnaker's soft heel limit, where the steep penalty
-            # couples heel and speed)
-            def stable(j: Arr) -> NDArray[np.bool_]:
-                return (j[:, 0, 0] < 0) & (j[:, 1, 1] < 0)
+            # a statically unstable root is not a sailing state (:func:`orc_stable`)
+            def stable(j: Arr, k: NDArray[np.int64]) -> NDArray[np.bool_]:
+                return orc_stable(j, self.spin[s[k]] & (x[k, 1] > SPIN_HEEL_START_RAD))
 
-            sus = np.flatnonzero((status == CONVERGED) & ~stable(jac))
+            cv = np.flatnonzero(status == CONVERGED)
+            sus = cv[~stable(jac[cv], cv)]
             if sus.size:  # a Broyden Jacobian may be off: decide on a fresh one
                 _, _, jf = self._eval(x[sus], c[sus], s[sus], tws[sus],
                                       np.ones(sus.size, dtype=bool), ref[sus])
                 assert jf is not None
                 jac[sus] = jf
-                status[sus[~stable(jf)]] = UNSTABLE
+                status[sus[~stable(jf, sus)]] = UNSTABLE
         return Solution(x=x, residual_rel=r / ref_x, iterations=iters, status=status, jac=jac)
 
     # -- initial guesses --------------------------------------------------------------------
@@ -320,6 +322,26 @@ class Equilibrium:
                          np.zeros_like(v)], axis=1)
 
 
+def orc_stable(jac: Arr, heel_limit: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Static stability of orc-mode roots from the Jacobian d(surge, roll)/d(V, heel) (M, 2, 2).
+
+    The roll equation must restore (d(HM - RM)/dphi < 0: below the RM peak) and so must the
+    surge equation along the roll-balanced states, d(FRA - FRW)/dV with the heel re-balanced
+    = J00 - J01 J10 / J11 < 0, i.e. det J > 0: the constant term of the characteristic
+    polynomial of the linearised surge-roll motion (m dV/dt = surge, I phi'' + c phi' = roll),
+    positive for every stable state whatever the masses and damping (Routh-Hurwitz). A root
+    where more speed gives more drive than drag is the stalled low-speed branch. The surge
+    slope at fixed heel (J00 < 0) is not required: at the close-hauled edge in strong wind
+    it is positive (a little more speed at the same heel adds drive) although the boat,
+    whose heel follows the speed, is stable (YD-41 26 kn TWA 37 deg: J00 +0.06, det J
+    +0.06). On the spinnaker's soft heel limit (``heel_limit``: a spinnaker set above
+    SPIN_HEEL_START_RAD) the steep penalty stands in for ORC's heel constraint, not for a
+    force with dynamics; there J00 < 0 is accepted too (the earlier, per-equation test)."""
+    j00, j01, j10, j11 = jac[:, 0, 0], jac[:, 0, 1], jac[:, 1, 0], jac[:, 1, 1]
+    det = j00 * j11 - j01 * j10
+    return (j11 < 0) & ((det > 0) | (heel_limit & (j00 < 0)))
+
+
 def speed_ms(mode: str, x: Arr) -> Arr:
     """Boat speed through the water from the unknowns of ``mode``."""
     return x[:, 0] if mode == "orc" else np.hypot(x[:, 0], x[:, 1])
@@ -339,5 +361,6 @@ def leeway_from_body(x: Arr, twa_rad: Arr) -> Arr:
     return np.arctan2(-tack * x[:, 1], x[:, 0])
 
 
-__all__ = ["Equilibrium", "Solution", "MODES", "STATUS_NAMES", "spinnaker_heel_penalty_N",
+__all__ = ["Equilibrium", "Solution", "MODES", "STATUS_NAMES", "orc_stable",
+           "spinnaker_heel_penalty_N",
            "speed_ms", "heel_lee_rad", "leeway_from_body"]

@@ -248,12 +248,16 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
                   kk[kidx], starts=DEFAULT_STARTS, group=pt[kidx], twa_starts=tstarts[kidx])
     x_all = eq.initial_guess(c0, tws)
     res = r0 if kidx.size == s.size else _merge_skipped(r0, kidx, s.size, c0, x_all)
+    # points where no sail set converged: does a steady state exist (vpp.feasibility)? Where
+    # it does the solver starts again on it; where not, the point is no_equilibrium
+    margin, n_rescued = _rescue(eq, res, s, tws, kk, lo, hi, free, pt, use, npts)
     stats: dict[str, Any] = {"flat8": flat8(model),
                              "orc_rounds_max": int(r0.rounds.max(initial=0)),
                              "orc_candidates": r0.stats["candidates"],
                              "orc_unfinished": int((~r0.stopped).sum()),
                              "orc_pruned": res.stats["pruned"],
-                             "below_twa_min": int(s.size - kidx.size)}
+                             "below_twa_min": int(s.size - kidx.size),
+                             "rescued": n_rescued}
     gain = np.full(s.size, np.nan)
     eq_final = eq
     if mode == "balanced":
@@ -310,18 +314,19 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
         "aws_ms": np.asarray(t.aws_ms, dtype=float), "awa_rad": np.asarray(t.awa_rad, float),
         "objective": obj, "residual_rel": np.max(np.abs(sol.residual_rel), axis=1),
         "iterations": sol.iterations.astype(float), "status": sol.status.astype(float),
-        "gain": gain, "rounds": res.rounds.astype(float),
+        "gain": gain, "rounds": res.rounds.astype(float), "margin": margin,
     }
     per = {k: np.asarray(a, dtype=float).reshape(npts, nset) for k, a in per.items()}
     ob = per["objective"]
     best = np.where(np.any(np.isfinite(ob), axis=1), np.argmax(ob, axis=1), -1)
-    bad = np.flatnonzero(best < 0)
-    if bad.size:
-        rows = np.repeat(bad * nset, nset) + np.tile(np.arange(nset), bad.size)
-        none = no_equilibrium(eq, s[rows], tws[rows], np.abs(c[rows, 3]), lo[rows], hi[rows])
-        noeq = none.reshape(bad.size, nset).all(axis=1)
-        per["status"][bad[noeq]] = float(NO_EQUILIBRIUM)
-        stats["no_equilibrium"] = int(noeq.sum())
+    # a sail set whose best drive falls short of drag at every trim and speed has no
+    # equilibrium; a point is no_equilibrium when every set it may use has none
+    noeq_set = np.isfinite(per["margin"]) & (per["margin"] <= 0.0) \
+        & (per["objective"] == -np.inf) & (kk == OBJ_SPEED).reshape(npts, nset)
+    per["status"] = np.where(noeq_set, float(NO_EQUILIBRIUM), per["status"])
+    usable = use.reshape(npts, nset)
+    noeq = (best < 0) & np.all(noeq_set | ~usable, axis=1) & np.any(usable, axis=1)
+    stats["no_equilibrium"] = int(noeq.sum())
     names = tuple(model.sail_sets[i] for i in sets)
     return PointResults(sail_sets=names, tws_ms=tws_ms, objective_kind=kind, per_set=per,
                         best=best, x=x.reshape(npts, nset, -1), mode=mode,
@@ -329,40 +334,43 @@ def solve_points(model: VPPModel, tws_ms: Arr, twa_rad: Arr, kind: NDArray[np.in
                         compute_s=time.process_time() - t0, stats=stats)
 
 
-def no_equilibrium(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, twa: Arr, lo: Arr,
-                   hi: Arr) -> NDArray[np.bool_]:
-    """True where no steady state can exist (orc view): for five trims from full power to
-    fully de-powered (FLAT and REEF at 0, 1/4 ... 1 of their ranges, crew to windward), at
-    every speed from 0.1 to 1.6 hull speeds the heel that balances the heeling moment
-    (first sign change on 0..75 deg; none: the boat is knocked down) leaves drag above
-    drive. Gives a non-converged point its reason (``no_equilibrium``); one model call per
-    trim for all P points."""
-    m = eq.model
-    v = np.linspace(0.1, 1.6, 12) * eq.v_scale
-    h = np.radians(np.linspace(0.0, 75.0, 21))
-    trims = [np.stack([hi[:, 0] - q * (hi[:, 0] - lo[:, 0]), hi[:, 1] - q * (hi[:, 1] - lo[:, 1]),
-                       hi[:, 2]], axis=1) for q in (0.0, 0.25, 0.5, 0.75, 1.0)]
-    p = s.size
-    ok = np.zeros(p, dtype=bool)
-    shape = (p, v.size, h.size)
+def _rescue(eq: Equilibrium, res: Any, s: NDArray[np.int64], tws: Arr, kind: NDArray[np.int64],
+            lo: Arr, hi: Arr, free: NDArray[np.bool_], pt: NDArray[np.int64],
+            use: NDArray[np.bool_], npts: int) -> tuple[Arr, int]:
+    """For the points where no sail set converged: the best drive margin of each usable set
+    (:func:`vpp.feasibility.best_margin`, at the point's TWA); where it is positive an
+    equilibrium exists, and the set is solved again from a start on it
+    (:func:`vpp.feasibility.speed_root`) and optimised from there; ``res`` is updated in place.
+    Returns the margins (NaN where not computed) and the number of sets rescued."""
+    from yachtsim.vpp.feasibility import best_margin, speed_root
 
-    def rep(a: Arr) -> Arr:
-        return np.broadcast_to(a[:, None, None], shape).reshape(-1)
-
-    for tr in trims:
-        c = np.concatenate([tr, twa[:, None]], axis=1)
-        flat, reef = eq.trim(c, s)
-        vv = np.broadcast_to(v[None, :, None], shape).reshape(-1)
-        hh = np.broadcast_to(h[None, None, :], shape).reshape(-1)
-        t = m.orc(rep(s), rep(tws), rep(twa), vv, hh, rep(flat), rep(reef), rep(c[:, 2]))
-        r = (np.asarray(t.heeling_moment_Nm) - np.asarray(t.righting_moment_Nm)).reshape(shape)
-        surge = (np.asarray(t.drive_N) - np.asarray(t.drag_N)).reshape(shape)
-        cross = (r[..., :-1] > 0) & (r[..., 1:] <= 0)
-        first = np.argmax(cross, axis=2)
-        has = cross.any(axis=2)
-        sv = np.take_along_axis(surge, first[..., None], axis=2)[..., 0]
-        ok |= np.any(has & (sv > 0), axis=1)
-    return ~ok
+    margin = np.full(s.size, np.nan)
+    conv = res.solution.status == CONVERGED
+    point_conv = np.zeros(npts, dtype=bool)
+    np.logical_or.at(point_conv, pt, conv)
+    cand = np.flatnonzero(~point_conv[pt] & use)
+    if cand.size == 0:
+        return margin, 0
+    twa = np.abs(res.controls[cand, 3])
+    fz = best_margin(eq, s[cand], tws[cand], twa, lo[cand], hi[cand], free[cand])
+    margin[cand] = fz.margin
+    ok = np.flatnonzero(fz.margin > 0.0)
+    if ok.size == 0:
+        return margin, 0
+    sel = cand[ok]
+    x0, found = speed_root(eq, fz.controls[ok], s[sel], tws[sel], fz.v_ms[ok])
+    sel, x0, cz = sel[found], x0[found], fz.controls[ok][found]
+    if sel.size == 0:
+        return margin, 0
+    rr = optimise(eq, s[sel], tws[sel], cz, lo[sel], hi[sel], free[sel], kind[sel], x0=x0)
+    good = rr.solution.status == CONVERGED
+    k, g = sel[good], np.flatnonzero(good)
+    res.controls[k], res.x[k], res.objective[k] = rr.controls[g], rr.x[g], rr.objective[g]
+    res.rounds[k], res.stopped[k] = rr.rounds[g], rr.stopped[g]
+    sol, rs = res.solution, rr.solution
+    sol.x[k], sol.status[k], sol.residual_rel[k] = rs.x[g], rs.status[g], rs.residual_rel[g]
+    sol.iterations[k], sol.jac[k] = rs.iterations[g], rs.jac[g]
+    return margin, int(good.sum())
 
 
 def solve_polar(boat: Any, tws_kn: Sequence[float] = DEFAULT_TWS_KN,
@@ -483,6 +491,13 @@ def _to_polar(model: VPPModel, parts: list[PointResults], tws_kn: Arr, twa_deg: 
                             "beat_residuals_rel": rvec[:, na, :].tolist(),
                             "run_residuals_rel": rvec[:, na + 1, :].tolist(),
                             "rounds": np.where(ok, rounds, np.nan)[:, :na].tolist()}
+    mg = per["margin"]
+    has = np.isfinite(mg).any(axis=2) & ~ok
+    if np.any(has[:, :na]):
+        # the best (FRA - FRW) / FRW over trims and speeds at the non-converged points
+        # (vpp.feasibility): <= 0 is why a point is no_equilibrium
+        best_mg = np.max(np.where(np.isfinite(mg), mg, -np.inf), axis=2)
+        meta["drive_margin"] = np.where(has, best_mg, np.nan)[:, :na].tolist()
     hin = handicap_inputs(model)
     if hin:
         meta["handicap_inputs"] = hin

@@ -38,8 +38,10 @@ from yachtsim.vpp.equilibrium import (
     CONVERGED,
     MAX_ITER,
     SKIPPED,
+    SPIN_HEEL_START_RAD,
     Equilibrium,
     Solution,
+    heel_lee_rad,
     leeway_from_body,
     speed_ms,
 )
@@ -279,12 +281,28 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         # there never moves; later a failed candidate just halves the step)
         again = np.flatnonzero((cs.status == MAX_ITER) & stuck[pidx] & (rounds[pidx] <= 3))
         if again.size:
-            c2 = eq.solve(cs.x[again], cc[again], s[pidx[again]], tws[pidx[again]],
-                          tol=search_tol, max_iter=2 * cand_iter)
+            # ... and, in the same batch, from the cold start the starting trims use where the
+            # centre is on the spinnaker's soft heel limit: the centre may sit on another
+            # branch than the candidate's root (from the steep penalty the iteration heads
+            # for a slow, heel-limited state; sportboat, 30 kn, TWA 154 deg: the centre at
+            # crew 0 heels 22 deg at 12.3 kn, crew 0.5 from its state fails, cold it sails
+            # at 15.3 kn upright)
+            cold = again[eq.spin[s[pidx[again]]] & (heel_lee_rad(mode, x[pidx[again]],
+                                                                 c[pidx[again], 3])
+                                                    > SPIN_HEEL_START_RAD)]
+            both = np.r_[again, cold]
+            x2 = np.concatenate([cs.x[again], eq.initial_guess(cc[cold], tws[pidx[cold]])])
+            c2 = eq.solve(x2, cc[both], s[pidx[both]], tws[pidx[both]], tol=search_tol,
+                          max_iter=2 * cand_iter)
             ok2 = c2.status == CONVERGED
-            k = again[ok2]
-            cs.x[k], cs.jac[k], cs.status[k] = c2.x[ok2], c2.jac[ok2], c2.status[ok2]
-            cs.residual_rel[k] = c2.residual_rel[ok2]
+            # the warm solve where it settled, else the cold one
+            pick = np.full(cs.status.size, -1)
+            for rows in (np.arange(again.size, both.size), np.arange(again.size)):
+                pick[both[rows[ok2[rows]]]] = rows[ok2[rows]]
+            k = np.flatnonzero(pick >= 0)
+            g = pick[k]
+            cs.x[k], cs.jac[k], cs.status[k] = c2.x[g], c2.jac[g], c2.status[g]
+            cs.residual_rel[k] = c2.residual_rel[g]
         fc = np.where(cs.status == CONVERGED, objective(mode, cs.x, cc, kind[pidx]), -np.inf)
         ax0 = (tg >= 0) & (tg < 100) & (cs.status == CONVERGED)
         if np.any(ax0):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from typing import Any
 
@@ -101,11 +102,15 @@ def not_converged_lines(p: Any) -> list[str]:
     from yachtsim.vpp.equilibrium import STATUS_REASONS
 
     out = []
+    margin = p.meta.get("drive_margin")
     for i, t in enumerate(p.tws_kn):
         for j, a in enumerate(p.twa_deg):
             if not p.converged[i, j]:
                 st = p.status[i][j]
                 why = STATUS_REASONS.get(st, "no sail set reached equilibrium")
+                mg = margin[i][j] if margin is not None else None
+                if st == "no_equilibrium" and mg is not None and math.isfinite(mg):
+                    why += f"; at the best trim and speed drive {-100.0 * mg:.1f} % short of drag"
                 out.append(f"not converged: TWS {t:g} kn, TWA {a:g} deg: {st} ({why})")
         for name, conv in (("beat", p.beat_converged), ("run", p.run_converged)):
             if not conv[i]:
