@@ -68,7 +68,7 @@ def test_steady_state_equals_the_balanced_vpp(tws_kn, twa):
     assert info.source == "vpp+refined" and info.converged[0]
     assert info.speed_ms[0] == pytest.approx(info.vpp_speed_ms[0], rel=0.005)
     assert abs(abs(info.heel_rad[0]) - info.vpp_heel_rad[0]) < 0.5 * DEG
-    from yachtsim.sim.api import _vpp_steady_one
+    from yachtsim.sim.from_vpp import _vpp_steady_one
 
     vs = _vpp_steady_one(boat, tws_kn * KNOT, float(a), 0)
     assert abs(info.rudder_rad[0] - vs.rudder_rad) < 1.0 * DEG
@@ -98,8 +98,9 @@ def test_vpp_balanced_state_balances_the_simulator_forces():
     # the same Munk couple). Before, the restoring's pitch moment about the body y axis left
     # a false yaw moment of 12.7 kN m at this heel and the VPP moved the boat vertically.
     from yachtsim.forces.wind import WindField
-    from yachtsim.sim.api import _vpp_steady_one, make_env, vpp_forces
     from yachtsim.sim.dynamics import DynOptions, build_dynamics
+    from yachtsim.sim.environment import make_env
+    from yachtsim.sim.from_vpp import _vpp_steady_one, vpp_forces
 
     boat = steady_run().setup.boat
     bf = vpp_forces(boat)
