@@ -4,11 +4,13 @@ simulator integrates, and the auto-trim tables (optimum FLAT / REEF / crew again
 
 Each answer is computed once per boat, wind and sea state in a process (``_VPP_CACHE``); the
 beat angle and the trim table are also kept between processes in the user's cache folder
-(:mod:`yachtsim.sim.vpp_cache`).
+(:mod:`yachtsim.cache`, keyed by the boat's model and files, the wind, sea state,
+sail set and package version).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -19,11 +21,14 @@ from yachtsim.forces.boat import Boat
 from yachtsim.forces.constants import DEG, KNOT
 from yachtsim.forces.errors import UserError
 from yachtsim.sim.autotrim import (
+    TrimRow,
     TrimTable,
     default_table,
     trim_row_from_points,
     trim_table_from_rows,
 )
+
+from yachtsim import cache
 
 __all__ = ["TRIM_TWA_DEG", "TRIM_TWS_KN", "beat_angle", "trim_table_for", "vpp_forces"]
 
@@ -105,32 +110,94 @@ def beat_angle(boat: Boat, tws_ms: float, downwind: bool = False,
     optimum's own steady state is kept for both tacks, so a scenario started at "beat" starts
     from it (a fixed-TWA solve of the same point may not converge when pinched)."""
     key = ("beat", boat, round(tws_ms, 9), downwind, sail_set, sea)
-    if key not in _VPP_CACHE:
-        ang = (150.0 if downwind else 42.0) * DEG
-        bf = vpp_forces(boat, sea)
-        if bf is not None:
-            try:
-                from yachtsim.vpp.grids import BEAT_START_DEG, RUN_START_DEG
-                from yachtsim.vpp.grids import steady_state as vpp_steady
+    if key in _VPP_CACHE:
+        return _VPP_CACHE[key]
+    disk = _disk_key(boat, {"kind": "beat", "tws_ms": round(tws_ms, 9), "downwind": downwind,
+                            "sail_set": sail_set, "sea": sea})
+    hit = cache.load("beat", disk, _beat_entry_ok) if disk is not None else None
+    if hit is not None:
+        ang, ss = float(hit["angle_rad"]), hit["steady"]
+        if ss is not None:
+            from yachtsim.vpp.grids import SteadyState
 
-                start = (RUN_START_DEG if downwind else BEAT_START_DEG) * DEG
-                ss = vpp_steady(bf, tws_ms, start, mode="balanced", sail_set=sail_set,
-                                objective="vmg_down" if downwind else "vmg_up")
-                if not (ss.converged and math.isfinite(ss.twa_rad)):
-                    ang = _best_vmg_on_grid(bf, tws_ms, downwind, sail_set, ang)
-                elif math.isfinite(ss.twa_rad):
-                    ang = abs(ss.twa_rad)
-                    for sg in (1.0, -1.0):
-                        m = replace(ss, twa_rad=sg * ang, v_ms=sg * ss.v_ms,
-                                    phi_rad=sg * ss.phi_rad, rudder_rad=sg * ss.rudder_rad,
-                                    awa_rad=sg * abs(ss.awa_rad))
-                        for sset in {sail_set, ss.sail_set}:
-                            _VPP_CACHE[("steady", boat, round(tws_ms, 9), round(sg * ang, 9),
-                                        sset, sea)] = m
-            except (ImportError, KeyError, ValueError, IndexError, AttributeError, UserError):
-                pass
-        _VPP_CACHE[key] = ang
-    return _VPP_CACHE[key]
+            ss = SteadyState(**ss)
+    else:
+        ang, ss, ok = _solve_beat(boat, tws_ms, downwind, sail_set, sea)
+        if ok and disk is not None:
+            cache.store("beat", disk, {"angle_rad": ang, "steady": None if ss is None else
+                                       dataclasses.asdict(ss)})
+    if ss is not None:  # the optimum's own steady state, for both tacks
+        for sg in (1.0, -1.0):
+            m = replace(ss, twa_rad=sg * ang, v_ms=sg * ss.v_ms, phi_rad=sg * ss.phi_rad,
+                        rudder_rad=sg * ss.rudder_rad, awa_rad=sg * abs(ss.awa_rad))
+            for sset in {sail_set, ss.sail_set}:
+                _VPP_CACHE[("steady", boat, round(tws_ms, 9), round(sg * ang, 9), sset,
+                            sea)] = m
+    _VPP_CACHE[key] = ang
+    return ang
+
+
+def _solve_beat(boat: Boat, tws_ms: float, downwind: bool, sail_set: int | None, sea: str
+                ) -> tuple[float, Any, bool]:
+    """(angle, the optimum's steady state or None, whether the VPP answered)."""
+    ang = (150.0 if downwind else 42.0) * DEG
+    bf = vpp_forces(boat, sea)
+    if bf is None:
+        return ang, None, False
+    try:
+        from yachtsim.vpp.grids import BEAT_START_DEG, RUN_START_DEG
+        from yachtsim.vpp.grids import steady_state as vpp_steady
+
+        start = (RUN_START_DEG if downwind else BEAT_START_DEG) * DEG
+        ss = vpp_steady(bf, tws_ms, start, mode="balanced", sail_set=sail_set,
+                        objective="vmg_down" if downwind else "vmg_up")
+        if not (ss.converged and math.isfinite(ss.twa_rad)):
+            return _best_vmg_on_grid(bf, tws_ms, downwind, sail_set, ang), None, True
+        return abs(ss.twa_rad), ss, True
+    except (ImportError, KeyError, ValueError, IndexError, AttributeError, UserError):
+        return ang, None, False
+
+
+def _beat_entry_ok(v: Any) -> bool:
+    return (isinstance(v, dict) and isinstance(v.get("angle_rad"), float)
+            and 0.0 < v["angle_rad"] <= math.pi
+            and (v.get("steady") is None or isinstance(v["steady"], dict)))
+
+
+_BOAT_INPUTS: dict[Boat, dict[str, Any] | None] = {}
+
+
+def _boat_inputs(boat: Boat) -> dict[str, Any] | None:
+    """What a boat's cached answers depend on: its model (every field), the bytes of its file
+    and of the offsets file it names; None when a file it names cannot be read."""
+    if boat not in _BOAT_INPUTS:
+        from pathlib import Path
+
+        if len(_BOAT_INPUTS) > 256:  # a sweep over many boats: bounded memory
+            _BOAT_INPUTS.clear()
+
+        from yachtsim.forces.boat.load import boat_to_dict
+
+        src = boat.source_file or None
+        out: dict[str, Any] | None = {"model": boat_to_dict(boat),
+                                      "file": cache.file_digest(src)}
+        off = boat.hull.offsets_file
+        if off:
+            p = Path(off)
+            if not p.is_absolute() and src:
+                p = Path(src).parent / p
+            dig = cache.file_digest(p)
+            out = None if dig is None else {**out, "offsets_file": dig}
+        _BOAT_INPUTS[boat] = out
+    return _BOAT_INPUTS[boat]
+
+
+def _disk_key(boat: Boat, inputs: dict[str, Any]) -> str | None:
+    """The user-cache key of an answer about ``boat`` (:func:`yachtsim.cache.entry_key`)."""
+    if cache.cache_dir() is None:
+        return None
+    b = _boat_inputs(boat)
+    return None if b is None else cache.entry_key({"boat": b, **inputs})
 
 
 def _best_vmg_on_grid(bf: Any, tws_ms: float, downwind: bool, sail_set: int | None,
@@ -213,6 +280,36 @@ def trim_table_for(boat: Boat, tws_ms: float, sea: str = "orc", sail_set: int = 
     if bf is None or not 0 <= sail_set < len(bf.sail_sets):
         return default_table()
     tws_list = sorted({round(k * KNOT, 9) for k in TRIM_TWS_KN} | {round(float(tws_ms), 9)})
-    rows = _trim_rows(boat, tws_list, sail_set, sea)
+    rows = _cached_rows(boat, tws_list, sail_set, sea)
     return trim_table_from_rows(list(rows), list(rows.values()), "vpp balanced",
                                 tws_ref_ms=float(tws_ms))
+
+
+_ROW_FIELDS = ("awa_rad", "flat", "reef", "crew")
+
+
+def _cached_rows(boat: Boat, tws_list: list[float], sail_set: int, sea: str
+                 ) -> dict[float, TrimRow]:
+    """:func:`_trim_rows`, through the user cache (one entry per table)."""
+    if all(("trimrow", boat, t, sail_set, sea) in _VPP_CACHE for t in tws_list):
+        return _trim_rows(boat, tws_list, sail_set, sea)
+    disk = _disk_key(boat, {"kind": "trim", "tws_ms": tws_list, "sail_set": sail_set,
+                            "sea": sea})
+    hit = cache.load("trim", disk, lambda v: len(v["rows"]) == len(tws_list)) \
+        if disk is not None else None
+    if hit is not None:
+        try:
+            rows = {t: TrimRow(**{k: np.asarray(r[k], dtype=float) for k in _ROW_FIELDS})
+                    for t, r in zip(tws_list, hit["rows"], strict=True)}
+            if all(r.awa_rad.ndim == 1 and all(getattr(r, k).shape == r.awa_rad.shape
+                                               for k in _ROW_FIELDS) for r in rows.values()):
+                for t, r in rows.items():
+                    _VPP_CACHE[("trimrow", boat, t, sail_set, sea)] = r
+                return rows
+        except (TypeError, ValueError, KeyError):
+            pass  # a damaged entry: solve again and rewrite it
+    rows = _trim_rows(boat, tws_list, sail_set, sea)
+    if disk is not None and len(rows) == len(tws_list):
+        cache.store("trim", disk, {"rows": [{k: [float(x) for x in getattr(rows[t], k)]
+                                             for k in _ROW_FIELDS} for t in tws_list]})
+    return rows

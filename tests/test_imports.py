@@ -137,8 +137,8 @@ def _describe(graph: dict[str, dict[str, int]], comp: list[str]) -> str:
                      for b, ln in sorted(graph[a].items()) if b in members)
 
 
-#: layer -> the layers its modules may import ("root" is ``yachtsim/__init__.py`` and
-#: ``yachtsim/files.py``, the one file layer every package uses).
+#: layer -> the layers its modules may import ("root" is ``yachtsim/__init__.py`` and the
+#: modules beside it that every package uses: ``files.py``, ``cache.py``).
 ALLOWED = {
     "root": {"root"},
     "scenarios": {"root", "scenarios"},
@@ -151,10 +151,12 @@ ALLOWED = {
 
 
 def layer(module: str) -> str:
+    """``forces``, ``vpp``, ``sim``, ``logs``, ``scenarios``, ``cli`` (with ``__main__``), or
+    ``root`` (``yachtsim`` itself and its other modules: files, cache)."""
     parts = module.split(".")
-    if len(parts) == 1 or parts[1] in ("files", "__main__"):
-        return "cli" if parts[-1] == "__main__" else "root"
-    return parts[1]
+    if len(parts) > 1 and parts[1] in (*yachtsim.SUBPACKAGES, "cli"):
+        return parts[1]
+    return "cli" if parts[-1] == "__main__" else "root"
 
 
 def layer_violations(graph: dict[str, dict[str, int]]) -> list[str]:
