@@ -117,7 +117,13 @@ def classify_holes(h: dict, speed: np.ndarray, twa: np.ndarray, spin: np.ndarray
     (docs/vpp.md, "Discontinuities that are physics"); "unexplained" ones are defects to find.
 
     * ``close_hauled_edge``: TWA <= 55 deg and at most 6 kn below a ``no_equilibrium`` point
-      of the same TWA (pinching gets slower as the wind rises until no steady state is left);
+      of the same TWA (pinching gets slower as the wind rises until no steady state is left),
+      or, close-hauled (TWA <= 60 deg), the start of the terminal decline: from 1 kn below
+      the point up to the top of the grid (or to the first non-converged TWS) the speed at
+      this TWA falls at every step. Past its de-powering limit (FLAT at Flat_MIN, then the
+      sails reefed) the boat heels more and carries more windage as the wind rises, so its
+      speed at a fixed TWA falls (in flat water too) until no steady state is left; a solver
+      defect would be a dip the speed recovers from;
     * ``spinnaker_heel_limit``: a spinnaker (or flying) set is the best set at the point or at
       a grid neighbour with the heel at ORC's limit (>= 20.4 deg, 5.2.3), or the best set
       changes to a neighbour (the crossover to the jib in strong wind);
@@ -134,7 +140,11 @@ def classify_holes(h: dict, speed: np.ndarray, twa: np.ndarray, spin: np.ndarray
     out = {c: [] for c in ("close_hauled_edge", "spinnaker_heel_limit", "steep_change",
                            "unexplained")}
     for i, j in h["points"]:
-        if twa[j] <= 55 and np.any(noeq[i:min(nt, i + 7), j]):
+        col = s[max(i - 1, 0):, j]
+        stop = np.flatnonzero(~np.isfinite(col))
+        col = col[:stop[0]] if stop.size else col
+        decline = twa[j] <= 60 and i >= 1 and col.size >= 2 and bool(np.all(np.diff(col) < 0))
+        if (twa[j] <= 55 and np.any(noeq[i:min(nt, i + 7), j])) or decline:
             out["close_hauled_edge"].append((i, j))
             continue
         nbs = [(i, j)] + [(a, b) for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1))
@@ -201,8 +211,9 @@ def audit_no_equilibrium(boat_file: Path, points: list[tuple[float, float]],
     every sail set, the drive margin (FRA - FRW) / FRW with the roll balanced
     (``vpp.feasibility.heel_balance``) on a brute-force grid of 41 trims (9 FLAT x 5 REEF
     where REEF is free) x 41 speeds (Fn 0.01-0.8). A label holds when no grid cell has a
-    positive margin; the library's margin (its search refines a coarser grid) should be at
-    least the grid's best."""
+    positive margin. ``grid_minus_library_margin_max``: how far the library's margin (a
+    coarser grid refined by a compass search, only from cells above
+    ``feasibility.REFINE_FLOOR``) falls short of the grid's best at worst."""
     from yachtsim.forces.boat import load_boat
     from yachtsim.vpp.feasibility import heel_balance
     from yachtsim.vpp.grids import _bounds, _equilibrium, default_sail_sets
@@ -345,8 +356,20 @@ def reaching(boat_file: Path) -> dict[str, object]:
             if sail and m.kinds[i] == "spinnaker":
                 m.reef_min[i] = 0.85 * sail["area_default_m2"] / sail["area_m2"]
 
+    def no_windage(elements):
+        def patch(m):  # Table 5.10 elements switched off (what the ORC windage costs)
+            from yachtsim.forces.aero.windage import ELEMENTS
+            for e in elements:
+                k = ELEMENTS.index(e)
+                m.aero.windage.cd_front[k] = 0.0
+                m.aero.windage.cd_side[k] = 0.0
+        return patch
+
     variants = [("5.44 b_max = P + BAS", boat, heff), ("REEF_MIN 0.85 default / area", boat,
-                                                          reef)]
+                                                          reef),
+                ("no hull windage (Table 5.10)", boat, no_windage(("hull",))),
+                ("no windage at all (Table 5.10)", boat, no_windage(
+                    ("hull", "mast_sail", "mast_bare", "rigging", "crew")))]
     sp = boat.spinnakers[0] if boat.spinnakers else None
     if sp is not None and sp.area_m2 is not None:
         # the same area in ORC's default proportions, SHW = 0.75 SFL (eqs. 5.15-5.17):

@@ -134,3 +134,19 @@ def test_planing_sportboat_is_not_capped_by_the_solver_speed_bound():
     v = p.speed_kn[0, 0]
     assert v > 16.5
     assert v < 2.4 * math.sqrt(9.81 * 4.8) / KNOT - 1.0
+
+
+@pytest.mark.slow
+def test_knocked_down_start_does_not_hide_the_de_powered_branch():
+    # YD-41, ORC sea, 27 kn TWA 49 deg: the FLAT 0.6 start settles at 48 deg heel and 3.97 kn
+    # (a converged, statically stable knocked-down branch); it kept the de-powered starts
+    # from being tried and left a 48 % hole between 7.59 kn (TWA 48) and 7.77 kn (TWA 50).
+    # Now the de-powered start wins: on the line between its neighbours within 0.5 %, heel
+    # about 25 deg like theirs
+    from yachtsim.vpp.grids import solve_polar
+
+    p = solve_polar(BOATS / "yd41.toml", tws_kn=(27,), twa_deg=(48, 49, 50))
+    v = p.speed_kn[0]
+    assert p.converged.all()
+    assert v[1] == pytest.approx(0.5 * (v[0] + v[2]), rel=5e-3)
+    assert np.all(p.grid["heel_deg"][0] < 30.0)

@@ -58,6 +58,11 @@ EXPAND = 1.0  # step growth after a successful axis move
 PRUNE_AFTER = 6
 PRUNE_REL = 0.10
 IMPROVE_REL = 1e-8  # a candidate must beat the centre by this (relative) to be a move
+KNOCKDOWN_HEEL_RAD = 35.0 * DEG
+"""A best start heeled beyond this is on the knocked-down branch (the shipped boats sail at
+most 28 deg upwind in 30 kn): the de-powered starts are tried as well and the faster wins
+(YD-41, 27 kn, TWA 49 deg: the 0.6-FLAT start settles at 48 deg heel and 3.97 kn, the
+de-powered one sails at 7.68 kn)."""
 DEFAULT_STARTS = np.array([[1.0, 1.0, 1.0], [0.6, 1.0, 1.0]])  # besides (1, 1, 0)
 
 
@@ -154,7 +159,10 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
         # no start converged (e.g. knocked down at full power in a gale): heavily de-powered
         # starts, FLAT at its minimum, REEF from half to its minimum (too little sail cannot
         # beat the windage: no equilibrium either), beats also 10 deg wider
-        nf = np.flatnonzero(~np.isfinite(f))
+        # ... and where the best start is knocked down (KNOCKDOWN_HEEL_RAD): a converged
+        # start on that branch must not keep the de-powered ones from being tried
+        knocked = np.isfinite(f) & (heel_lee_rad(mode, x, c[:, 3]) > KNOCKDOWN_HEEL_RAD)
+        nf = np.flatnonzero(~np.isfinite(f) | knocked)
         if nf.size:
             # first, the same starting trims again from above the drag hump: a start that
             # fell onto the slow, statically unstable root is the root cause of holes such
@@ -206,7 +214,7 @@ def optimise(eq: Equilibrium, s: NDArray[np.int64], tws: Arr, c0: Arr, lo: Arr, 
             fh = np.where(sh.status == CONVERGED,
                           objective(mode, sh.x, ch, np.tile(kind[nf], nn)), -np.inf)
             ph = np.argmax(fh.reshape(nn, nf.size), axis=0) * nf.size + np.arange(nf.size)
-            ok = np.isfinite(fh[ph])
+            ok = np.isfinite(fh[ph]) & (fh[ph] > f[nf])
             sel, phs = nf[ok], ph[ok]
             c[sel], x[sel], jac[sel], f[sel] = ch[phs], sh.x[phs], sh.jac[phs], fh[phs]
     else:
