@@ -14,15 +14,25 @@
 See ``docs/lines.md``.
 """
 
-from yachtsim.forces.lines.lpp import Flotation, LppResult, process
-from yachtsim.forces.lines.mesh import hull_mesh
-from yachtsim.forces.lines.offsets import (
-           OffsetsFile,
-           Station,
-           format_offsets,
-           parse_offsets,
-           read_offsets,
-)
+from __future__ import annotations
 
-__all__ = ["Flotation", "LppResult", "OffsetsFile", "Station", "format_offsets", "hull_mesh",
-           "parse_offsets", "process", "read_offsets"]
+import importlib
+from typing import Any
+
+# the names below load their module on first use (PEP 562): the simulator and the VPP of a
+# boat given by main dimensions need ``draft`` only, not the whole lines-processing program
+_WHERE = {"Flotation": "lpp", "LppResult": "lpp", "process": "lpp", "hull_mesh": "mesh",
+          "OffsetsFile": "offsets", "Station": "offsets", "format_offsets": "offsets",
+          "parse_offsets": "offsets", "read_offsets": "offsets"}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _WHERE:
+        return getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))
