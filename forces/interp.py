@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+from yachtsim.forces.jit import njit
 
 Arr = NDArray[np.float64]
 
@@ -256,6 +257,30 @@ def on_uniform_grid(x: Arr, y: Arr, grid: Arr) -> tuple[Arr, Arr]:
     return c(g), c.derivative(g)
 
 
+@njit
+def cubic1(knots: Arr, coef: Arr, slope_lo: float, slope_hi: float, x: float) -> float:
+    """One value of a single-channel :class:`Cubic` (``coef`` (n-1, 4)) at a float ``x``: the
+    compiled kernel's lookup (the same polynomial as :func:`cubic_eval`, with the end slopes
+    beyond the knots)."""
+    n = knots.shape[0]
+    if x <= knots[0]:
+        return coef[0, 0] + slope_lo * (x - knots[0])
+    if x >= knots[n - 1]:
+        return coef[n - 2, 0] + coef[n - 2, 1] + coef[n - 2, 2] + coef[n - 2, 3] \
+            + slope_hi * (x - knots[n - 1])
+    i = min(np.searchsorted(knots, x, side="right") - 1, n - 2)  # NaN: the last interval
+    t = (x - knots[i]) / (knots[i + 1] - knots[i])
+    return coef[i, 0] + t * (coef[i, 1] + t * (coef[i, 2] + t * coef[i, 3]))
+
+
+def cubic_arrays(c: Cubic) -> tuple[Arr, Arr, float, float]:
+    """(knots, coef (n-1, 4), slope_lo, slope_hi) of a single-channel cubic: the arguments of
+    :func:`cubic1` (the model's flattened form for the kernel)."""
+    return (np.ascontiguousarray(c.knots, dtype=float),
+            np.ascontiguousarray(c.coef.reshape(-1, 4), dtype=float),
+            float(np.reshape(c.slope_lo, -1)[0]), float(np.reshape(c.slope_hi, -1)[0]))
+
+
 def smoothstep(x: Arr) -> Arr:
     """C1 ramp: 0 for x <= 0, ``3 x^2 - 2 x^3`` between, 1 for x >= 1."""
     s = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
@@ -275,6 +300,6 @@ def slopes_central(grid: Arr, y: Arr) -> Arr:
                        edge_order=1)
 
 
-__all__ = ["Cubic", "cubic_eval", "hermite", "hermite_coefficients", "hermite_eval", "horner",
-           "horner_deriv", "locate", "locate_uniform", "on_uniform_grid", "pchip",
-           "pchip_slopes", "resample", "slopes_central", "smoothstep", "smoothstep_scalar"]
+__all__ = ["Cubic", "cubic1", "cubic_arrays", "cubic_eval", "hermite", "hermite_coefficients",
+           "hermite_eval", "horner", "horner_deriv", "locate", "locate_uniform", "on_uniform_grid",
+           "pchip", "pchip_slopes", "resample", "slopes_central", "smoothstep", "smoothstep_scalar"]

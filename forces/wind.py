@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from yachtsim.forces.jit import njit
 
 Z0_M = 0.005
 """Roughness length of the ORC log profile since 2022 (ORC eq. 7.1, footnote 1), m."""
@@ -158,19 +159,33 @@ def apparent_wind_body(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLi
     return np.stack([vx, vy, vz], axis=-1), height
 
 
-def relative_air_xy1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, psi: float,
-                     u: float, v: float, p: float, q: float, r: float, rx: float, ry: float,
-                     rz: float, origin_z_m: float) -> tuple[float, float]:
-    """Body x and y of :func:`apparent_wind_body` for one boat and one point, in Python floats
-    (the single-boat simulator calls it every step)."""
+@njit
+def relative_air1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, psi: float,
+                  u: float, v: float, w: float, p: float, q: float, r: float, rx: float,
+                  ry: float, rz: float, origin_z_m: float
+                  ) -> tuple[float, float, float, float]:
+    """:func:`relative_air_components` for one boat and one point, compiled
+    (``forces.jit``): (vx, vy, vz, height) of :func:`apparent_wind_body`."""
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
     h = origin_z_m - (-st * rx + ct * sf * ry + ct * cf * rz)
-    vt = tws_ref_ms * math.log(max(h, Z_MIN_M) / Z0_M) / math.log(ZREF_M / Z0_M)
+    vt = tws_ref_ms * (math.log(max(h, Z_MIN_M) / Z0_M) / math.log(ZREF_M / Z0_M))
     an, ae = -vt * math.cos(twd_rad), -vt * math.sin(twd_rad)
     bx = cp * ct * an + sp * ct * ae
     by = (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae
-    return bx - (u + q * rz - r * ry), by - (v + r * rx - p * rz)
+    bz = (sp * sf + cp * cf * st) * an + (-cp * sf + st * sp * cf) * ae
+    return (bx - (u + q * rz - r * ry), by - (v + r * rx - p * rz),
+            bz - (w + p * ry - q * rx), h)
+
+
+@njit
+def relative_air_xy1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, psi: float,
+                     u: float, v: float, p: float, q: float, r: float, rx: float, ry: float,
+                     rz: float, origin_z_m: float) -> tuple[float, float]:
+    """Body x and y of :func:`relative_air1` (the air's vertical velocity does not enter)."""
+    vx, vy, _vz, _h = relative_air1(tws_ref_ms, twd_rad, phi, theta, psi, u, v, 0.0, p, q, r,
+                                    rx, ry, rz, origin_z_m)
+    return vx, vy
 
 
 def awa_aws_from_relative(v_rel_body: ArrayLike) -> tuple[NDArray[np.float64],

@@ -21,12 +21,14 @@ The lifting surfaces' rotation terms (keel, rudder and sails feel the local infl
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat, HullParameters
 from yachtsim.forces.constants import RHO_WATER
+from yachtsim.forces.jit import njit
 from yachtsim.sim.geometry import fins, hull_sections, to_body
 from yachtsim.sim.mass import MassModel
 from yachtsim.sim.restoring import Restoring
@@ -66,23 +68,41 @@ def build_damping(boat: Boat, hp: HullParameters, mm: MassModel, rs: Restoring,
     return Damping(linear=lin, k_pp=k_pp, n_rr=n_rr, zeta=(zeta_heave, zeta_pitch, zeta_roll))
 
 
-def damping_tau(dp: Damping, nu_r: NDArray, eta: NDArray) -> NDArray:
-    """``-D(nu_r) nu_r`` (right-hand side), shape (..., 6).
+def damping_arrays(dp: Damping) -> np.ndarray:
+    """(8,): the six linear coefficients, K_pp and N_rr (:func:`damping1`'s ``dc``)."""
+    return np.concatenate([np.asarray(dp.linear, dtype=float), [dp.k_pp, dp.n_rr]])
+
+
+@njit
+def damping1(dc: np.ndarray, phi: float, theta: float, u: float, v: float, w: float, p: float,
+             q: float, r: float, out: np.ndarray) -> None:
+    """``-D(nu_r) nu_r`` (right-hand side) into ``out`` (6), water-relative velocities.
 
     The heave (wave-radiation) damping acts on the earth-vertical velocity of the hull
     relative to the water surface, ``down_dot = -s_theta u + c_theta s_phi v + c_theta c_phi w``,
     as an earth-vertical force turned into body axes: a heeled boat sliding sideways in steady
-    sailing has a body-z velocity but no vertical motion, and is not damped."""
-    out = -dp.linear * nu_r
-    phi, theta = eta[..., 3], eta[..., 4]
-    cf, sf, ct, st_ = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
-    vz = -st_ * nu_r[..., 0] + ct * sf * nu_r[..., 1] + ct * cf * nu_r[..., 2]
-    fz = -dp.linear[2] * vz
-    out[..., 0] += -st_ * fz
-    out[..., 1] += ct * sf * fz
-    out[..., 2] = ct * cf * fz
-    p = nu_r[..., 3]
-    r = nu_r[..., 5]
-    out[..., 3] -= dp.k_pp * p * np.abs(p)
-    out[..., 5] -= dp.n_rr * r * np.abs(r)
+    sailing has a body-z velocity but no vertical motion, and is not damped. Compiled."""
+    cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    fz = -dc[2] * (-st_ * u + ct * sf * v + ct * cf * w)
+    out[0] = -dc[0] * u - st_ * fz
+    out[1] = -dc[1] * v + ct * sf * fz
+    out[2] = ct * cf * fz
+    out[3] = -dc[3] * p - dc[6] * p * abs(p)
+    out[4] = -dc[4] * q
+    out[5] = -dc[5] * r - dc[7] * r * abs(r)
+
+
+@njit
+def _damping_batch(dc, nu_r, eta, out):
+    for i in range(nu_r.shape[0]):
+        damping1(dc, eta[i, 3], eta[i, 4], nu_r[i, 0], nu_r[i, 1], nu_r[i, 2], nu_r[i, 3],
+                 nu_r[i, 4], nu_r[i, 5], out[i])
+
+
+def damping_tau(dp: Damping, nu_r: NDArray, eta: NDArray) -> NDArray:
+    """``-D(nu_r) nu_r`` (right-hand side), shape (n, 6): :func:`damping1` over a batch."""
+    nu_r = np.ascontiguousarray(nu_r, dtype=float).reshape(-1, 6)
+    out = np.empty_like(nu_r)
+    _damping_batch(damping_arrays(dp), nu_r,
+                   np.ascontiguousarray(np.broadcast_to(eta, nu_r.shape), dtype=float), out)
     return out

@@ -27,22 +27,25 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
+from yachtsim.forces.aero.resolution import body1 as aero_body1
 from yachtsim.forces.boat import Boat, HullParameters, hull_parameters
 from yachtsim.forces.constants import RHO_AIR
-from yachtsim.forces.wind import WindField, apparent_wind_body, rotation_body_to_ned
-from yachtsim.sim.damping import Damping, build_damping, damping_tau
-from yachtsim.sim.kinematics import eta_dot
+from yachtsim.forces.hydro.body import body1 as hydro_body1
+from yachtsim.forces.jit import njit
+from yachtsim.forces.wind import WindField, relative_air1
+from yachtsim.sim.damping import Damping, build_damping, damping1, damping_arrays
+from yachtsim.sim.kinematics import eta_dot1
 from yachtsim.sim.mass import MassModel, build_mass
 from yachtsim.sim.restoring import (
     Restoring,
     build_restoring,
     gm_from_gz,
-    restoring_body,
-    restoring_tau,
+    restoring1,
+    restoring_arrays,
 )
 
 ACTUATORS = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant")
@@ -104,6 +107,50 @@ class Env:
         return out
 
 
+ACT_ORDER = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant", "sail_set")
+"""Columns of the kernel's actuator rows (sail_set as a float index, -1: no sails)."""
+
+# the kernel's work row per boat (rhs1 fills it; the log reads the first stage's)
+W_AERO_RAW_F, W_AERO_RAW_M, W_AERO_PARTS = 0, 3, 6  # sails + windage, body1's parts (24)
+W_HYDRO_F, W_HYDRO_M, W_HYDRO_PARTS = 30, 33, 36  # body1's F, M, parts (8)
+W_RESTORING, W_DAMPING = 44, 50
+W_AERO_F, W_AERO_M = 56, 59  # aero after the sheets (flogging included)
+W_TAU = 62  # the generalised force without inertia terms
+N_WORK = 68
+
+
+class DynKernel(NamedTuple):
+    """Everything boat-dependent the compiled right-hand side needs, as arrays
+    (:func:`kernel_arrays`): the aero model's ``AeroArrays``, the hydro model's
+    ``HydroArrays``, the stability model's GZ cubic and constants, the restoring, damping
+    and mass constants, and the option switches ``opts`` (:data:`OPT_COLS`)."""
+
+    tabc: np.ndarray
+    slot: np.ndarray
+    sets: np.ndarray
+    aglob: np.ndarray
+    kheff_c: np.ndarray
+    fcd_knots: np.ndarray
+    fcd_coef: np.ndarray
+    windage: np.ndarray
+    foils: np.ndarray
+    hglob: np.ndarray
+    htable: np.ndarray
+    gz_knots: np.ndarray
+    gz_coef: np.ndarray
+    stab: np.ndarray
+    rest: np.ndarray
+    damp: np.ndarray
+    m_inv: np.ndarray
+    m_a: np.ndarray
+    body: np.ndarray  # mass, Ixx, Iyy, Izz (CG), origin x aft of FP, origin z above WL
+    opts: np.ndarray
+
+
+OPT_COLS = ("aero", "hydro", "restoring", "damping", "coriolis", "munk", "heave_pitch",
+            "flog_cd", "sail_area_m2")
+
+
 @dataclass(frozen=True)
 class Dynamics:
     boat: Boat
@@ -116,261 +163,295 @@ class Dynamics:
     options: DynOptions
     sail_area_m2: float
     sail_ce_file: tuple[float, float]  # (x aft of FP, z above WL) default CE for flogging drag
-    aero_scalar: Any = None  # the aero model's float fast path, when verified (see _scalar_aero)
     notes: tuple[str, ...] = ()
 
+    @cached_property
+    def kernel(self) -> tuple[NDArray, NDArray]:
+        """The compiled right-hand side's arrays (:class:`DynKernel`) packed into one float
+        buffer and its index (:func:`pack`; one argument to unbox per call instead of twenty),
+        built once. The body origin is the centre of gravity of :attr:`mass` (a movable
+        ballast moves it: build the kernel again with the new mass model)."""
+        return pack(kernel_arrays(self))
+
     # ------------------------------------------------------------------ forces
+    def work(self, t: float, x: NDArray, act: dict[str, NDArray], env: Env
+             ) -> tuple[NDArray, NDArray]:
+        """(x_dot (n, 12), work rows (n, :data:`N_WORK`)) at time ``t``: :func:`rhs1` over the
+        batch."""
+        x = np.ascontiguousarray(x, dtype=float)
+        n = x.shape[0]
+        tws, twd = env.wind_at(t)
+        out = np.empty((n, 12))
+        wk = np.empty((n, N_WORK))
+        _rhs_batch(*self.kernel, x, act_rows(act, n), np.ascontiguousarray(tws, dtype=float),
+                   np.ascontiguousarray(twd, dtype=float), current_rows(env, n), out, wk)
+        return out, wk
+
     def tau(self, t: float, x: NDArray, act: dict[str, NDArray], env: Env,
             want_parts: bool = False) -> tuple[NDArray, dict[str, NDArray]]:
-        """Right-hand-side generalised force without inertia terms: tau - D nu_r - g(eta)."""
-        eta = x[:, 0:6]
-        nu = x[:, 6:12]
-        o = self.options
-        rot = None
-        if env.has_current:
-            rot = rotation_body_to_ned(eta[:, 3:6])
-            v_c = np.einsum("nji,nj->ni", rot,
-                            np.broadcast_to(env.current_ned_ms, (x.shape[0], 3)))
-            nu_r = nu.copy()
-            nu_r[:, 0:3] -= v_c
-        else:
-            v_c = None
-            nu_r = nu
-        n = x.shape[0]
-        parts: dict[str, NDArray] = {}
-        euler = eta[:, 3:6]
-        origin_z = -eta[:, 2]
-        if n == 1:  # the force models' scalar fast paths want plain floats
-            origin_z = float(origin_z[0])
-        f_sum = None
-        m_sum = None
-        if o.aero and self.aero_model is not None:
-            aero_forces_body = _aero_fn()
-            tws, twd = env.wind_at(t)
-            sset = act["sail_set"]
-            fa, ma, pa = aero_forces_body(self.aero_model, np.maximum(sset, 0), act["flat"],
-                                          act["reef"], tws, twd, euler, nu, self.mass.x_cg_m,
-                                          origin_z)
-            sh = act["sheet"]
-            if n == 1:
-                trimmed = float(sh[0]) >= 1.0 and int(sset[0]) >= 0
-            else:
-                trimmed = bool((sh >= 1.0).all()) and bool((sset >= 0).all())
-            if trimmed:
-                f_sum, m_sum = fa, ma
-            else:
-                has = sset >= 0
-                sheet = np.where(has, np.clip(sh, 0.0, 1.0), 0.0)[:, None]
-                wf, wm = pa.get("windage_F", 0.0 * fa), pa.get("windage_M", 0.0 * ma)
-                f_sum = wf + sheet * (fa - wf)
-                m_sum = wm + sheet * (ma - wm)
-                if np.any(has & (sh < 1.0)):
-                    ff, fm = self._flog(tws, twd, euler, nu, origin_z, pa)
-                    k = np.where(has[:, None], 1.0 - sheet, 0.0)
-                    f_sum = f_sum + k * ff
-                    m_sum = m_sum + k * fm
-            if want_parts:
-                parts["aero_F"] = np.array(f_sum, dtype=float).reshape(n, 3)
-                parts["aero_M"] = np.array(m_sum, dtype=float).reshape(n, 3)
-                for key in ("aws_ms", "awa_rad"):
-                    if key in pa:
-                        parts[key] = np.broadcast_to(pa[key], (n,))
-        if o.hydro and self.hydro_model is not None:
-            hydro_forces_body = _hydro_fn()
-            fh, mh, ph = hydro_forces_body(self.hydro_model, nu_r, euler, act["rudder"],
-                                           act["tab"], self.mass.x_cg_m, origin_z)
-            f_sum = fh if f_sum is None else f_sum + fh
-            m_sum = mh if m_sum is None else m_sum + mh
-            if want_parts:
-                parts["hydro_F"] = np.array(fh, dtype=float).reshape(n, 3)
-                parts["hydro_M"] = np.array(mh, dtype=float).reshape(n, 3)
-                for key, val in ph.items():
-                    if np.ndim(val) <= 1:
-                        parts["hydro_" + key] = np.broadcast_to(val, (n,))
-        out = np.zeros((n, 6)) if f_sum is None else \
-            np.concatenate([np.reshape(f_sum, (n, 3)), np.reshape(m_sum, (n, 3))], axis=1)
-        if o.restoring:
-            g = restoring_tau(self.restoring, eta, act["crew"], act["cant"],
-                              horizontal_speed(eta, nu_r))
-            out += g
-            if want_parts:
-                parts["restoring"] = g
-        if o.damping:
-            d = damping_tau(self.damping, nu_r, eta)
-            out += d
-            if want_parts:
-                parts["damping"] = d
-        parts["_nu_r"] = nu_r
-        parts["_v_c"] = v_c
-        parts["_rot"] = rot
-        return out, parts
+        """Right-hand-side generalised force without inertia terms: tau - D nu_r - g(eta),
+        and (``want_parts``) its parts by name (the log's force breakdown)."""
+        _, wk = self.work(t, x, act, env)
+        return wk[:, W_TAU:W_TAU + 6].copy(), (self.parts_from_work(wk) if want_parts else {})
 
-    def _flog(self, tws, twd, euler, nu, origin_z, pa) -> tuple[NDArray, NDArray]:
-        ce = pa.get("ce_body_m") if isinstance(pa, dict) else None
-        if ce is None:
-            xb = self.mass.x_cg_m - self.sail_ce_file[0]
-            zb = self.mass.z_cg_m - self.sail_ce_file[1]
-            ce = np.array([xb, 0.0, zb])
-        ce = np.broadcast_to(np.asarray(ce, dtype=float), nu.shape[:-1] + (3,))
-        va, _ = apparent_wind_body(tws, twd, euler, nu, ce, origin_z)
-        speed = np.linalg.norm(va, axis=-1, keepdims=True)
-        f = 0.5 * RHO_AIR * self.options.flog_cd * self.sail_area_m2 * speed * va
-        return f, np.cross(ce, f)
+    def parts_from_work(self, wk: NDArray) -> dict[str, NDArray]:
+        """The named force parts of work rows (n, :data:`N_WORK`): aero_F/M (after the
+        sheets), aws_ms, awa_rad, hydro_F/M, hydro_<part>, restoring, damping (n, 6)."""
+        from yachtsim.forces.hydro.body import PART_NAMES
+
+        o = self.options
+        parts: dict[str, NDArray] = {}
+        if o.aero and self.aero_model is not None:
+            parts["aero_F"] = wk[:, W_AERO_F:W_AERO_F + 3]
+            parts["aero_M"] = wk[:, W_AERO_M:W_AERO_M + 3]
+            parts["aws_ms"] = wk[:, W_AERO_PARTS + 12]
+            parts["awa_rad"] = wk[:, W_AERO_PARTS + 13]
+        if o.hydro and self.hydro_model is not None:
+            parts["hydro_F"] = wk[:, W_HYDRO_F:W_HYDRO_F + 3]
+            parts["hydro_M"] = wk[:, W_HYDRO_M:W_HYDRO_M + 3]
+            for i, name in enumerate(PART_NAMES):
+                parts["hydro_" + name] = wk[:, W_HYDRO_PARTS + i]
+        if o.restoring:
+            parts["restoring"] = wk[:, W_RESTORING:W_RESTORING + 6]
+        if o.damping:
+            parts["damping"] = wk[:, W_DAMPING:W_DAMPING + 6]
+        return parts
 
     # ------------------------------------------------------------------ derivative
     def rhs(self, t: float, x: NDArray, act: dict[str, NDArray], env: Env) -> NDArray:
-        if x.shape[0] == 1 and not env.has_current and act["sheet"][0] >= 1.0 \
-                and act["sail_set"][0] >= 0:
-            return self._rhs1(t, x, act, env)
-        tau, parts = self.tau(t, x, act, env)
-        return self.xdot_from_tau(x, tau, parts["_nu_r"], parts["_v_c"], parts["_rot"])
-
-    def _rhs1(self, t: float, x: NDArray, act: dict[str, NDArray], env: Env) -> NDArray:
-        """One boat, no current, sails trimmed: the same equations as :meth:`tau` +
-        :meth:`xdot_from_tau` with Python floats around the force-model calls (the numpy
-        overhead of tiny arrays dominated the single-boat step). Tested equal to the batched
-        path (``tests/test_sim_dynamics.py``)."""
-        o = self.options
-        xe = x[0]
-        _, _, down, phi, th, psi, u, v, w, p, q, r = xe.tolist()
-        cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
-        fx = fy = fz = mx = my = mz = 0.0
-        euler = xe[3:6]
-        nu = xe[6:12]
-        if o.aero and self.aero_model is not None and self.aero_scalar is not None:
-            tws, twd = env.wind_at(t)
-            fa, ma = self.aero_scalar(int(act["sail_set"][0]), float(act["flat"][0]),
-                                      float(act["reef"][0]), float(tws[0]), float(twd[0]),
-                                      phi, th, psi, (u, v, w, p, q, r), self.mass.x_cg_m, -down)
-            fx, fy, fz = fa
-            mx, my, mz = ma
-        elif o.aero and self.aero_model is not None:
-            tws, twd = env.wind_at(t)
-            fa, ma, _ = _aero_fn()(self.aero_model, int(act["sail_set"][0]),
-                                   float(act["flat"][0]), float(act["reef"][0]),
-                                   float(tws[0]), float(twd[0]), euler, nu, self.mass.x_cg_m,
-                                   -down)
-            fa = np.reshape(fa, 3)
-            ma = np.reshape(ma, 3)
-            fx, fy, fz = float(fa[0]), float(fa[1]), float(fa[2])
-            mx, my, mz = float(ma[0]), float(ma[1]), float(ma[2])
-        if o.hydro and self.hydro_model is not None:
-            fh, mh, _ = _hydro_fn()(self.hydro_model, nu, euler, float(act["rudder"][0]),
-                                    float(act["tab"][0]), self.mass.x_cg_m, -down)
-            fh = np.reshape(fh, 3)
-            mh = np.reshape(mh, 3)
-            fx += float(fh[0])
-            fy += float(fh[1])
-            fz += float(fh[2])
-            mx += float(mh[0])
-            my += float(mh[1])
-            mz += float(mh[2])
-        if o.restoring:
-            g = restoring_body(self.restoring, down, phi, th, float(act["crew"][0]),
-                               float(act["cant"][0]),
-                               math.hypot(ct * u + st_ * (sf * v + cf * w), cf * v - sf * w))
-            fx += float(g[0])
-            fy += float(g[1])
-            fz += float(g[2])
-            mx += float(g[3])
-            my += float(g[4])
-            mz += float(g[5])
-        if o.damping:
-            dp = self.damping
-            lin = dp.linear
-            fzd = -lin[2] * (-st_ * u + ct * sf * v + ct * cf * w)  # earth-vertical
-            fx += -st_ * fzd
-            fy += ct * sf * fzd
-            fz += ct * cf * fzd
-            mx -= lin[3] * p + dp.k_pp * p * abs(p)
-            my -= lin[4] * q
-            mz -= dp.n_rr * r * abs(r)
-            fx -= lin[0] * u
-            fy -= lin[1] * v
-        rhs = np.array([fx, fy, fz, mx, my, mz])
-        if o.coriolis:
-            z = np.concatenate([nu, nu])
-            rhs -= np.outer(z, z).reshape(144) @ self._coriolis_q
-        nud = self.mass.m_inv @ rhs
-        if not o.heave_pitch:
-            nud[2] = 0.0
-            nud[4] = 0.0
-        cp_, sp_ = math.cos(psi), math.sin(psi)
-        aa = ct * u + st_ * (sf * v + cf * w)
-        bb = cf * v - sf * w
-        sq = sf * q + cf * r
-        out = np.empty((1, 12))
-        out[0, 0] = cp_ * aa - sp_ * bb
-        out[0, 1] = sp_ * aa + cp_ * bb
-        out[0, 2] = -st_ * u + ct * (sf * v + cf * w)
-        out[0, 3] = p + sq * (st_ / ct)
-        out[0, 4] = cf * q - sf * r
-        out[0, 5] = sq / ct
-        out[0, 6:12] = nud
-        return out
-
-    def xdot_from_tau(self, x: NDArray, tau: NDArray, nu_r: NDArray, v_c: NDArray | None,
-                      rot: NDArray | None = None) -> NDArray:
-        eta = x[:, 0:6]
-        nu = x[:, 6:12]
-        m = self.mass
-        rhs = tau
-        if self.options.coriolis:
-            z = np.concatenate([nu, nu_r], axis=1)
-            outer = (z[:, :, None] * z[:, None, :]).reshape(nu.shape[0], 144)
-            rhs = rhs - outer @ self._coriolis_q
-            if v_c is not None:
-                w = nu[:, 3:6]
-                nucd = np.zeros_like(nu)
-                nucd[:, 0:3] = -cross(w, v_c)
-                rhs = rhs + nucd @ m.m_a.T
-        nud = rhs @ m.m_inv.T
-        if not self.options.heave_pitch:
-            nud[:, 2] = 0.0
-            nud[:, 4] = 0.0
-        out = np.empty_like(x)
-        out[:, 0:6] = eta_dot(eta, nu, rot)
-        out[:, 6:12] = nud
-        return out
-
-    @cached_property
-    def _coriolis_q(self) -> NDArray:
-        """The Coriolis terms as a quadratic form in z = (nu, nu_r): shape (144, 6)."""
-        def f(z: NDArray) -> NDArray:
-            return coriolis_exact(self, z[None, 0:6], z[None, 6:12])[0]
-
-        eye = np.eye(12)
-        q = np.zeros((12, 12, 6))
-        for j in range(12):
-            q[j, j] = f(eye[j])
-        for j in range(12):
-            for k in range(j + 1, 12):
-                q[j, k] = q[k, j] = 0.5 * (f(eye[j] + eye[k]) - q[j, j] - q[k, k])
-        return q.reshape(144, 6)
+        """x_dot (n, 12) of the equations of motion (module docstring), compiled
+        (:func:`rhs1` per boat)."""
+        return self.work(t, x, act, env)[0]
 
     def with_options(self, **kw) -> Dynamics:
         return replace(self, options=replace(self.options, **kw))
 
 
-_FN: dict[str, Any] = {}
+def act_rows(act: dict[str, NDArray], n: int) -> NDArray:
+    """The actuator dict as the kernel's (n, 8) rows (:data:`ACT_ORDER`)."""
+    out = np.empty((n, 8))
+    for j, key in enumerate(ACT_ORDER):
+        out[:, j] = act[key]
+    return out
 
 
-def _aero_fn():
-    f = _FN.get("aero")
-    if f is None:
-        from yachtsim.forces.aero import aero_forces_body as f
-
-        _FN["aero"] = f
-    return f
+def current_rows(env: Env, n: int) -> NDArray:
+    """The earth-fixed current (NED, m/s) of every member, (n, 3)."""
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(env.current_ned_ms, dtype=float),
+                                                (n, 3)))
 
 
-def _hydro_fn():
-    f = _FN.get("hydro")
-    if f is None:
-        from yachtsim.forces.hydro import hydro_forces_body as f
+def kernel_arrays(dyn: Dynamics) -> DynKernel:
+    """:class:`DynKernel` of a :class:`Dynamics` (dummy arrays for a missing force model)."""
+    o = dyn.options
+    am, hm = dyn.aero_model, dyn.hydro_model
+    if am is not None:
+        a = am.arrays
+    else:
+        from yachtsim.forces.aero.model import AeroArrays
 
-        _FN["hydro"] = f
-    return f
+        a = AeroArrays(np.zeros((1, 1, 180, 5, 4)), np.zeros((1, 1, 9)), np.ones((1, 16)),
+                       np.zeros(8), np.zeros((180, 4)), np.array([0.0, 1.0]),
+                       np.zeros((1, 4)), np.zeros((0, 11)))
+    if hm is not None:
+        h = hm.arrays
+    else:
+        from yachtsim.forces.hydro.body import GLOB_COLS, HydroArrays
+
+        h = HydroArrays(np.zeros((0, 19)), np.ones(len(GLOB_COLS)), np.zeros((2, 2)))
+    kn, co, sc = dyn.restoring.stability.arrays
+    m = dyn.mass
+    body = np.array([m.mass_kg, *m.inertia_kgm2, m.x_cg_m, m.z_cg_m], dtype=float)
+    opts = np.array([float(o.aero and am is not None), float(o.hydro and hm is not None),
+                     float(o.restoring), float(o.damping), float(o.coriolis), float(o.munk),
+                     float(o.heave_pitch), o.flog_cd, dyn.sail_area_m2], dtype=float)
+
+    def c(x: NDArray) -> NDArray:
+        return np.ascontiguousarray(x, dtype=float)
+
+    return DynKernel(a.tabc, a.slot, a.sets, a.glob, a.kheff_c, a.fcd_knots, a.fcd_coef,
+                     a.windage, h.foils, h.glob, h.table, kn, co, sc,
+                     restoring_arrays(dyn.restoring), damping_arrays(dyn.damping), c(m.m_inv),
+                     c(m.m_a), body, opts)
+
+
+def pack(k: DynKernel) -> tuple[NDArray, NDArray]:
+    """(buffer, index): every array of ``k`` raveled into one float64 buffer; index rows
+    (offset, ndim, shape...) for :func:`unpack`."""
+    ix = np.zeros((len(k), 7), dtype=np.int64)
+    parts = []
+    off = 0
+    for i, a in enumerate(k):
+        a = np.ascontiguousarray(a, dtype=float)
+        ix[i, 0], ix[i, 1] = off, a.ndim
+        ix[i, 2:2 + a.ndim] = a.shape
+        parts.append(a.reshape(-1))
+        off += a.size
+    return np.concatenate(parts), ix
+
+
+@njit
+def _v1(buf, ix, i):
+    o = ix[i, 0]
+    return buf[o:o + ix[i, 2]]
+
+
+@njit
+def _v2(buf, ix, i):
+    o = ix[i, 0]
+    return buf[o:o + ix[i, 2] * ix[i, 3]].reshape((ix[i, 2], ix[i, 3]))
+
+
+@njit
+def _v3(buf, ix, i):
+    o = ix[i, 0]
+    n = ix[i, 2] * ix[i, 3] * ix[i, 4]
+    return buf[o:o + n].reshape((ix[i, 2], ix[i, 3], ix[i, 4]))
+
+
+@njit
+def _v5(buf, ix, i):
+    o = ix[i, 0]
+    n = ix[i, 2] * ix[i, 3] * ix[i, 4] * ix[i, 5] * ix[i, 6]
+    return buf[o:o + n].reshape((ix[i, 2], ix[i, 3], ix[i, 4], ix[i, 5], ix[i, 6]))
+
+
+@njit
+def unpack(buf: NDArray, ix: NDArray) -> DynKernel:
+    """The :class:`DynKernel` views of a :func:`pack` buffer (no copies)."""
+    return DynKernel(_v5(buf, ix, 0), _v3(buf, ix, 1), _v2(buf, ix, 2), _v1(buf, ix, 3),
+                     _v2(buf, ix, 4), _v1(buf, ix, 5), _v2(buf, ix, 6), _v2(buf, ix, 7),
+                     _v2(buf, ix, 8), _v1(buf, ix, 9), _v2(buf, ix, 10), _v1(buf, ix, 11),
+                     _v2(buf, ix, 12), _v1(buf, ix, 13), _v1(buf, ix, 14), _v1(buf, ix, 15),
+                     _v2(buf, ix, 16), _v2(buf, ix, 17), _v1(buf, ix, 18), _v1(buf, ix, 19))
+
+
+@njit
+def coriolis1(m_a: NDArray, body: NDArray, munk: bool, u: float, v: float, w: float,
+              p: float, q: float, r: float, ur: float, vr: float, wr: float,
+              out: NDArray) -> None:
+    """``C_RB(nu) nu + C_A(nu_r) nu_r`` into ``out`` (6), CG origin, Kirchhoff form (module
+    docstring): ``(m omega x v + omega x p1, omega x I omega + omega x p2 [+ v_r x p1])``
+    with ``(p1, p2) = M_A nu_r``, written out (no 12 x 12 quadratic form). Compiled."""
+    mass, ix, iy, iz = body[0], body[1], body[2], body[3]
+    pa = np.zeros(6)
+    for i in range(6):
+        pa[i] = (m_a[i, 0] * ur + m_a[i, 1] * vr + m_a[i, 2] * wr + m_a[i, 3] * p
+                 + m_a[i, 4] * q + m_a[i, 5] * r)
+    pa0, pa1, pa2, pa3, pa4, pa5 = pa[0], pa[1], pa[2], pa[3], pa[4], pa[5]
+    out[0] = mass * (q * w - r * v) + (q * pa2 - r * pa1)
+    out[1] = mass * (r * u - p * w) + (r * pa0 - p * pa2)
+    out[2] = mass * (p * v - q * u) + (p * pa1 - q * pa0)
+    out[3] = (q * iz * r - r * iy * q) + (q * pa5 - r * pa4)
+    out[4] = (r * ix * p - p * iz * r) + (r * pa3 - p * pa5)
+    out[5] = (p * iy * q - q * ix * p) + (p * pa4 - q * pa3)
+    if munk:
+        out[3] += vr * pa2 - wr * pa1
+        out[4] += wr * pa0 - ur * pa2
+        out[5] += ur * pa1 - vr * pa0
+
+
+@njit
+def rhs1(K: DynKernel, x: NDArray, a: NDArray, tws: float, twd: float, cur: NDArray,
+         xdot: NDArray, wk: NDArray) -> None:
+    """x_dot (12) of one boat (module docstring) into ``xdot``; ``a`` its actuator row
+    (:data:`ACT_ORDER`), ``tws``/``twd`` the true wind at 10 m it sees, ``cur`` the current
+    (NED); ``wk`` (:data:`N_WORK`) receives the forces by part. Compiled: the one
+    implementation of the simulator's right-hand side (one boat, ensembles, the VPP's
+    steady checks)."""
+    o = K.opts
+    phi, th, psi = x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+    cp, sp = math.cos(psi), math.sin(psi)
+    # water-relative velocity: nu_r = nu - (R^T v_c, 0)
+    vcx = cp * ct * cur[0] + sp * ct * cur[1] - st_ * cur[2]
+    vcy = (-sp * cf + cp * st_ * sf) * cur[0] + (cp * cf + sf * st_ * sp) * cur[1] \
+        + ct * sf * cur[2]
+    vcz = (sp * sf + cp * cf * st_) * cur[0] + (-cp * sf + st_ * sp * cf) * cur[1] \
+        + ct * cf * cur[2]
+    ur, vr, wr = u - vcx, v - vcy, w - vcz
+    ox, oz = K.body[4], -x[2]
+    for i in range(N_WORK):
+        wk[i] = 0.0
+    if o[0] > 0.0:
+        sset = int(a[7])
+        aero_body1(K.tabc, K.slot, K.sets, K.aglob, K.kheff_c, K.fcd_knots, K.fcd_coef,
+                   K.windage, max(sset, 0), a[2], a[3], tws, twd, phi, th, psi, u, v, w, p, q,
+                   r, ox, oz, wk[W_AERO_RAW_F:W_AERO_RAW_F + 3],
+                   wk[W_AERO_RAW_M:W_AERO_RAW_M + 3], wk[W_AERO_PARTS:W_AERO_PARTS + 24])
+        sh = a[5]
+        if sh >= 1.0 and sset >= 0:
+            for i in range(3):
+                wk[W_AERO_F + i] = wk[W_AERO_RAW_F + i]
+                wk[W_AERO_M + i] = wk[W_AERO_RAW_M + i]
+        else:
+            # the sheets eased: the sails draw in proportion, windage stays, the rest flogs
+            has = sset >= 0
+            sheet = min(max(sh, 0.0), 1.0) if has else 0.0
+            for i in range(3):
+                wfi = wk[W_AERO_PARTS + 6 + i]
+                wmi = wk[W_AERO_PARTS + 9 + i]
+                wk[W_AERO_F + i] = wfi + sheet * (wk[W_AERO_RAW_F + i] - wfi)
+                wk[W_AERO_M + i] = wmi + sheet * (wk[W_AERO_RAW_M + i] - wmi)
+            if has and sh < 1.0:
+                # flogging: 1/2 rho_air C_flog A |v_a| v_a at the sail set's centre of effort
+                cx, cy, cz = (wk[W_AERO_PARTS + 17], wk[W_AERO_PARTS + 18],
+                              wk[W_AERO_PARTS + 19])
+                vx, vy, vz, _h = relative_air1(tws, twd, phi, th, psi, u, v, w, p, q, r, cx, cy,
+                                               cz, oz)
+                s = (1.0 - sheet) * 0.5 * RHO_AIR * o[7] * o[8] * math.sqrt(
+                    vx * vx + vy * vy + vz * vz)
+                gx, gy, gz = s * vx, s * vy, s * vz
+                wk[W_AERO_F] += gx
+                wk[W_AERO_F + 1] += gy
+                wk[W_AERO_F + 2] += gz
+                wk[W_AERO_M] += cy * gz - cz * gy
+                wk[W_AERO_M + 1] += cz * gx - cx * gz
+                wk[W_AERO_M + 2] += cx * gy - cy * gx
+    if o[1] > 0.0:
+        hydro_body1(K.foils, K.hglob, K.htable, ur, vr, wr, p, q, r, phi, th, a[0], a[1], ox,
+                    oz, wk[W_HYDRO_F:W_HYDRO_F + 3], wk[W_HYDRO_M:W_HYDRO_M + 3],
+                    wk[W_HYDRO_PARTS:W_HYDRO_PARTS + 8])
+    if o[2] > 0.0:
+        speed = math.hypot(ct * ur + st_ * (sf * vr + cf * wr), cf * vr - sf * wr)
+        restoring1(K.rest, K.gz_knots, K.gz_coef, K.stab, x[2], phi, th, a[4], a[6], speed,
+                   wk[W_RESTORING:W_RESTORING + 6])
+    if o[3] > 0.0:
+        damping1(K.damp, phi, th, ur, vr, wr, p, q, r, wk[W_DAMPING:W_DAMPING + 6])
+    for i in range(3):
+        wk[W_TAU + i] = wk[W_AERO_F + i] + wk[W_HYDRO_F + i]
+        wk[W_TAU + 3 + i] = wk[W_AERO_M + i] + wk[W_HYDRO_M + i]
+    for i in range(6):
+        wk[W_TAU + i] += wk[W_RESTORING + i] + wk[W_DAMPING + i]
+    rhs = np.empty(6)
+    for i in range(6):
+        rhs[i] = wk[W_TAU + i]
+    if o[4] > 0.0:
+        cor = np.empty(6)
+        coriolis1(K.m_a, K.body, o[5] > 0.0, u, v, w, p, q, r, ur, vr, wr, cor)
+        # the current's frame rotation: M_A nu_c_dot with nu_c_dot = (-omega x v_c, 0)
+        ncx = -(q * vcz - r * vcy)
+        ncy = -(r * vcx - p * vcz)
+        ncz = -(p * vcy - q * vcx)
+        for i in range(6):
+            rhs[i] += -cor[i] + K.m_a[i, 0] * ncx + K.m_a[i, 1] * ncy + K.m_a[i, 2] * ncz
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += K.m_inv[i, j] * rhs[j]
+        xdot[6 + i] = acc
+    if o[6] == 0.0:
+        xdot[8] = 0.0
+        xdot[10] = 0.0
+    eta_dot1(phi, th, psi, u, v, w, p, q, r, xdot[0:6])
+
+
+@njit
+def _rhs_batch(buf, ix, x, act, tws, twd, cur, out, wk):
+    K = unpack(buf, ix)
+    for i in range(x.shape[0]):
+        rhs1(K, x[i], act[i], tws[i], twd[i], cur[i], out[i], wk[i])
 
 
 def horizontal_speed(eta: NDArray, nu_r: NDArray) -> NDArray:
@@ -382,65 +463,18 @@ def horizontal_speed(eta: NDArray, nu_r: NDArray) -> NDArray:
     return np.hypot(ct * u + st_ * (sf * v + cf * w), cf * v - sf * w)
 
 
-def cross(a: NDArray, b: NDArray) -> NDArray:
-    """Cross product of (..., 3) arrays (faster than np.cross for small batches)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    out[..., 0] = a1 * b2 - a2 * b1
-    out[..., 1] = a2 * b0 - a0 * b2
-    out[..., 2] = a0 * b1 - a1 * b0
-    return out
-
-
 def coriolis_exact(dyn: Dynamics, nu: NDArray, nu_r: NDArray) -> NDArray:
-    """C_RB(nu) nu + C_A(nu_r) nu_r (CG origin, Kirchhoff form; Munk term per options)."""
-    m = dyn.mass
-    w = nu[:, 3:6]
-    out = np.zeros((nu.shape[0], 6))
-    out[:, 0:3] = m.mass_kg * cross(w, nu[:, 0:3])
-    out[:, 3:6] = cross(w, nu[:, 3:6] * np.array(m.inertia_kgm2))
-    pa = nu_r @ m.m_a.T
-    p1, p2 = pa[:, 0:3], pa[:, 3:6]
-    out[:, 0:3] += cross(w, p1)
-    out[:, 3:6] += cross(w, p2)
-    if dyn.options.munk:
-        out[:, 3:6] += cross(nu_r[:, 0:3], p1)
+    """C_RB(nu) nu + C_A(nu_r) nu_r (CG origin, Kirchhoff form; Munk term per options):
+    :func:`coriolis1` over a batch (n, 6)."""
+    nu = np.asarray(nu, dtype=float).reshape(-1, 6)
+    nu_r = np.asarray(nu_r, dtype=float).reshape(-1, 6)
+    out = np.empty((nu.shape[0], 6))
+    k = kernel_arrays(dyn)
+    for i in range(nu.shape[0]):
+        n, nr = nu[i], nu_r[i]
+        coriolis1(k.m_a, k.body, bool(dyn.options.munk), n[0], n[1], n[2], n[3], n[4], n[5],
+                  nr[0], nr[1], nr[2], out[i])
     return out
-
-
-def _scalar_aero(model: Any) -> Any:
-    """The aero model's float fast path ``forces.aero.fast.body_scalar`` (about 4 x cheaper
-    than the public wrapper for one boat, which also converts the parts dict), wrapped to
-    return (F, M) float triples; used only if it reproduces ``aero_forces_body`` on test
-    states, else None (the public function is used)."""
-    try:
-        from yachtsim.forces.aero import aero_forces_body
-        from yachtsim.forces.aero.fast import body_scalar
-
-        sets = model.fast.sets
-
-        def f(k, flat, reef, tws, twd, phi, th, psi, nu, ox, oz):
-            F, M, _ = body_scalar(model, sets[k], flat, reef, tws, twd, phi, th, psi, nu, ox,
-                                  oz)
-            return (float(F[0]), float(F[1]), float(F[2])), (float(M[0]), float(M[1]),
-                                                             float(M[2]))
-
-        for k in range(len(model.sail_sets)):
-            for st in ((-0.3, 0.01, 5.6, (3.5, -0.3, 0.02, 0.01, -0.01, 0.02)),
-                       (0.1, -0.02, 2.0, (1.0, 0.4, 0.0, -0.05, 0.0, -0.1))):
-                phi, th, psi, nu = st
-                F, M = f(k, 0.9, 0.95, 6.0, 0.3, phi, th, psi, nu, 6.0, 0.2)
-                F2, M2, _ = aero_forces_body(model, np.array([k]), np.array([0.9]),
-                                             np.array([0.95]), np.array([6.0]),
-                                             np.array([0.3]), np.array([[phi, th, psi]]),
-                                             np.array([nu, nu]), 6.0, np.array([0.2, 0.2]))
-                if not (np.allclose(F, F2[0], rtol=1e-9, atol=1e-9)
-                        and np.allclose(M, M2[0], rtol=1e-9, atol=1e-9)):
-                    return None
-        return f
-    except Exception:  # noqa: BLE001 - any change of the private fast path: not used
-        return None
 
 
 def _try_build(name: str, boat: Boat) -> tuple[Any, str | None]:
@@ -502,5 +536,4 @@ def build_dynamics(boat: Boat, options: DynOptions | None = None, *, aero: Any =
         area, ce = 0.0, (hp.lcb_m, 2.0)
     return Dynamics(boat=boat, hp=hp, mass=mm, restoring=rs, damping=dp, aero_model=aero,
                     hydro_model=hydro, options=options, sail_area_m2=area, sail_ce_file=ce,
-                    aero_scalar=_scalar_aero(aero) if aero is not None else None,
                     notes=tuple(notes) + mm.notes)

@@ -9,11 +9,15 @@ renormalisation is needed, so the state stays minimal and readable.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
+from yachtsim.forces.jit import njit
 from yachtsim.forces.wind import rotation_body_to_ned, wrap_angle
 
-__all__ = ["rotation_body_to_ned", "euler_rate_matrix", "eta_dot", "wrap_pi", "wrap_2pi"]
+__all__ = ["rotation_body_to_ned", "euler_rate_matrix", "eta_dot", "eta_dot1", "wrap_pi",
+           "wrap_2pi"]
 
 
 def euler_rate_matrix(phi: NDArray, theta: NDArray) -> NDArray:
@@ -53,6 +57,24 @@ def eta_dot(eta: NDArray, nu: NDArray, rot: NDArray | None = None) -> NDArray:
     out[..., 4] = cphi * q - sphi * r
     out[..., 5] = sq / cth
     return out
+
+
+@njit
+def eta_dot1(phi: float, theta: float, psi: float, u: float, v: float, w: float, p: float,
+             q: float, r: float, out: np.ndarray) -> None:
+    """:func:`eta_dot` of one boat into ``out`` (6), compiled (the kernel's kinematics)."""
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(theta), math.sin(theta)
+    cpsi, spsi = math.cos(psi), math.sin(psi)
+    a = cth * u + sth * (sphi * v + cphi * w)
+    b = cphi * v - sphi * w
+    out[0] = cpsi * a - spsi * b
+    out[1] = spsi * a + cpsi * b
+    out[2] = -sth * u + cth * (sphi * v + cphi * w)
+    sq = sphi * q + cphi * r
+    out[3] = p + sq * (sth / cth)
+    out[4] = cphi * q - sphi * r
+    out[5] = sq / cth
 
 
 wrap_pi = wrap_angle

@@ -23,11 +23,14 @@ axis: heeled, it left a false yaw moment, 12.7 kN m on the YD-41's 12 kn beat).
   ``BM_L = I_L / V``, ``I_L`` the waterplane's longitudinal second moment about the LCF from
   the hull sections (:mod:`sim.geometry`); the sinkage's buoyancy acts at the LCF.
 * **Canting keel** (``keel.max_cant_deg`` > 0 and ``keel.ballast_kg``): :func:`ballast_moment`,
-  a roll moment of the bulb's weight, level frame like the rest.
+  a roll moment of the bulb's weight ``K = W_b d (sin(c) cos(phi) + (1 - cos(c)) sin(phi))``
+  (ORC 4.4 movable-ballast form; ``cant`` > 0: bulb to starboard), level frame like the
+  rest.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -36,7 +39,9 @@ import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat, HullParameters
 from yachtsim.forces.constants import DEG, RHO_WATER, G
-from yachtsim.forces.stability import righting_arm_m, righting_moment, righting_moment_scalar
+from yachtsim.forces.jit import njit
+from yachtsim.forces.stability import righting_arm_m
+from yachtsim.forces.stability.righting import righting_moment1
 from yachtsim.sim.geometry import hull_sections
 from yachtsim.sim.mass import metacentre
 
@@ -80,48 +85,62 @@ def gm_from_gz(gz_func: Callable[[NDArray], NDArray]) -> float:
     return float(np.asarray(gz_func(np.array([a])))[0] / np.sin(a))
 
 
-def restoring_level(rs: Restoring, down, phi, theta, crew=0.0, cant=0.0, speed_ms=0.0):
-    """The hydrostatic + crew resultant in the level frame: (vertical force down, N; roll
-    moment about the horizontal longitudinal axis, N m; pitch moment about the horizontal
-    transverse axis, N m). The level-frame yaw moment is zero (all forces are vertical).
-    Arrays or, for one boat, Python floats (the same formulas; the roll moment then goes
-    through :func:`forces.stability.righting_moment_scalar`)."""
-    sth, cth = np.sin(theta), np.cos(theta)
-    d_b = rs.k_heave_N_m * (down - rs.down0_m - rs.x_f_body_m * sth)  # extra buoyancy, N
-    if np.ndim(phi) == 0:
-        w = -float(crew) if phi >= 0.0 else float(crew)  # windward fraction of the ORC form
-        k_l = -righting_moment_scalar(rs.stability, float(phi), float(speed_ms), w)
-    else:
-        side = np.where(phi >= 0.0, 1.0, -1.0)
-        rm = righting_moment(rs.stability, phi, speed_ms, -side * np.asarray(crew, float))
-        k_l = -np.asarray(rm.total_Nm, float)
-    if rs.ballast_weight_N:
-        k_l = k_l + ballast_moment(rs, phi, cant)
-    m_l = -rs.k_pitch_Nm * sth + d_b * rs.x_f_body_m * cth
-    return -d_b, k_l, m_l
+def restoring_arrays(rs: Restoring) -> np.ndarray:
+    """The restoring constants for the compiled kernel: weight, k_heave, x_f, k_pitch, down0,
+    ballast weight, ballast depth (:func:`restoring1`'s ``rc``)."""
+    return np.array([rs.weight_N, rs.k_heave_N_m, rs.x_f_body_m, rs.k_pitch_Nm, rs.down0_m,
+                     rs.ballast_weight_N, rs.ballast_depth_m], dtype=float)
 
 
-def restoring_body(rs: Restoring, down, phi, theta, crew=0.0, cant=0.0, speed_ms=0.0):
-    """:func:`restoring_level` turned from the level frame into body axes
-    (``v_body = R_x(phi)^T R_y(theta)^T v_level``): the six components (X, Y, Z, K, M, N)."""
-    f_d, k_l, m_l = restoring_level(rs, down, phi, theta, crew, cant, speed_ms)
-    cphi, sphi = np.cos(phi), np.sin(phi)
-    cth, sth = np.cos(theta), np.sin(theta)
-    return (-sth * f_d, cth * sphi * f_d, cth * cphi * f_d, cth * k_l,
-            cphi * m_l + sphi * sth * k_l, -sphi * m_l + cphi * sth * k_l)
+@njit
+def restoring1(rc: np.ndarray, gz_knots: np.ndarray, gz_coef: np.ndarray, sc: np.ndarray,
+               down: float, phi: float, theta: float, crew: float, cant: float,
+               speed_ms: float, out: np.ndarray) -> None:
+    """The hydrostatic + crew resultant (module docstring) into ``out`` (6): computed in the
+    level frame (vertical force, roll moment about the horizontal longitudinal axis, pitch
+    moment about the horizontal transverse axis; no yaw moment: all forces are vertical) and
+    turned into body axes (``v_body = R_x(phi)^T R_y(theta)^T v_level``). ``crew``: the signed
+    actuator position (+1 = starboard rail); ``speed_ms`` the horizontal speed through the
+    water (RMV). Compiled (``forces.jit``)."""
+    sth, cth = math.sin(theta), math.cos(theta)
+    d_b = rc[1] * (down - rc[4] - rc[2] * sth)  # extra buoyancy, N
+    w = -crew if phi >= 0.0 else crew  # windward fraction of the ORC form
+    k_l = -righting_moment1(gz_knots, gz_coef, sc, phi, speed_ms, w)
+    if rc[5] != 0.0:  # canting keel (ballast_moment)
+        k_l += rc[5] * rc[6] * (math.sin(cant) * math.cos(phi)
+                                + (1.0 - math.cos(cant)) * math.sin(phi))
+    m_l = -rc[3] * sth + d_b * rc[2] * cth
+    f_d = -d_b
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    out[0] = -sth * f_d
+    out[1] = cth * sphi * f_d
+    out[2] = cth * cphi * f_d
+    out[3] = cth * k_l
+    out[4] = cphi * m_l + sphi * sth * k_l
+    out[5] = -sphi * m_l + cphi * sth * k_l
+
+
+@njit
+def _restoring_batch(rc, kn, co, sc, eta, crew, cant, speed, out):
+    for i in range(eta.shape[0]):
+        restoring1(rc, kn, co, sc, eta[i, 2], eta[i, 3], eta[i, 4], crew[i], cant[i], speed[i],
+                   out[i])
 
 
 def restoring_tau(rs: Restoring, eta: NDArray, crew: NDArray | float = 0.0,
                   cant: NDArray | float = 0.0, speed_ms: NDArray | float = 0.0) -> NDArray:
     """Restoring generalised force on the right-hand side, ``-g(eta)`` plus the crew (..., 6),
-    body axes (:func:`restoring_body` on arrays)."""
-    parts = restoring_body(rs, eta[..., 2], eta[..., 3], eta[..., 4], crew, cant, speed_ms)
-    return np.stack(np.broadcast_arrays(*parts), axis=-1)
+    body axes: :func:`restoring1` over a batch."""
+    eta = np.asarray(eta, dtype=float)
+    shape = eta.shape[:-1]
+    n = int(np.prod(shape)) if shape else 1
 
+    def f(x):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float),
+                                                    shape).reshape(n))
 
-def ballast_moment(rs: Restoring, phi, cant):
-    """Canting keel (``cant`` > 0: bulb to starboard): the bulb's lateral shift rights the
-    boat, its rise takes away keel stability (ORC 4.4 movable-ballast form):
-    ``K = W_b d (sin(c) cos(phi) + (1 - cos(c)) sin(phi))``."""
-    return rs.ballast_weight_N * rs.ballast_depth_m * (
-        np.sin(cant) * np.cos(phi) + (1.0 - np.cos(cant)) * np.sin(phi))
+    out = np.empty((n, 6))
+    kn, co, sc = rs.stability.arrays
+    _restoring_batch(restoring_arrays(rs), kn, co, sc,
+                     np.ascontiguousarray(eta.reshape(n, 6)), f(crew), f(cant), f(speed_ms), out)
+    return out.reshape(shape + (6,))

@@ -16,8 +16,8 @@ from yachtsim.forces.wind import relative_air_components, relative_air_xy1, rota
 from yachtsim.sim import actuators as act_mod
 from yachtsim.sim.autopilot import Autopilot, AutopilotGains
 from yachtsim.sim.autotrim import TrimTable, default_table
-from yachtsim.sim.dynamics import Dynamics, Env
-from yachtsim.sim.integrator import rk4_step
+from yachtsim.sim.dynamics import Dynamics, Env, act_rows, current_rows
+from yachtsim.sim.integrator import step_members
 from yachtsim.sim.kinematics import wrap_pi
 from yachtsim.sim.manoeuvres import (
     AP,
@@ -169,7 +169,6 @@ class Simulation:
         self.autopilot.reset(obs["twa"], self.state.eta[:, 5], st.act["rudder"],
                              self.speed_ms())
         self.recorder = Recorder(every=record_every or max(1, int(round(0.1 / self.dt_s))))
-        self._f = lambda t, x, a: self.dyn.rhs(t, x, a, self.env)
         rig = dyn.boat.rig
         self._boom_m = float(rig.e_m) if rig is not None else 4.0
 
@@ -288,7 +287,7 @@ class Simulation:
         """Force breakdown at the current state (for logs): body-axis parts, N and N m."""
         st = self.state
         x = np.concatenate([st.eta, st.nu], axis=1)
-        tau, parts = self.dyn.tau(self.t_s, x, st.act, self.env, want_parts=True)
+        tau, parts = self.dyn.tau(self.t_s, x, drawing(st.act), self.env, want_parts=True)
         out: dict[str, NDArray] = {}
         names = ("X_N", "Y_N", "Z_N", "K_Nm", "M_Nm", "N_Nm")
         for key in ("aero", "hydro"):
@@ -401,13 +400,28 @@ class Simulation:
         act1["side"] = crossing_side(act0["side"], self._q["awa"], self._q["aws"], self.dt_s,
                                      self._boom_m)
         x = np.concatenate([st.eta, st.nu], axis=1)
-        x1 = rk4_step(self._f, self.t_s, x, self.dt_s, drawing(act0), drawing(act1))
+        x1, _ = step_members(self.dyn.kernel, x, self.dt_s, act_rows(drawing(act0), self.n),
+                             act_rows(drawing(act1), self.n), self._wind3(), self._cur)
         x1[:, 5] = np.mod(x1[:, 5], 2 * np.pi)
         self.state = BoatState(x1[:, 0:6], x1[:, 6:12], act1)
         self.k += 1
         return self.state
 
     _recording = False
+
+    def _wind3(self) -> NDArray:
+        """(3, n, 2): (TWS, TWD) of every member at t, t + dt/2 and t + dt (the RK4 stages)."""
+        t, dt = self.t_s, self.dt_s
+        out = np.empty((3, self.n, 2))
+        for i, ti in enumerate((t, t + 0.5 * dt, t + dt)):
+            tws, twd = self.env.wind_at(ti)
+            out[i, :, 0] = tws
+            out[i, :, 1] = twd
+        return out
+
+    @property
+    def _cur(self) -> NDArray:
+        return current_rows(self.env, self.n)
 
     @property
     def autopilot_engaged(self) -> NDArray:

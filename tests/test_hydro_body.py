@@ -1,4 +1,4 @@
-"""State-based body forces for the simulator: symmetry, fast path, rudder, stall."""
+"""State-based body forces for the simulator: symmetry, shapes, rudder, stall."""
 
 from __future__ import annotations
 
@@ -51,20 +51,15 @@ def test_mirror_symmetry(name, twin):
     assert np.allclose(p2["leeway_rad"], -p["leeway_rad"])
 
 
-@pytest.mark.parametrize("twin", [False, True])
-def test_scalar_fast_path_equals_vectorised(twin):
-    m = model(twin=twin)
-    nu, eu, d = _random_states(40, seed=3)
-    F, M, p = hydro_forces_body(m, nu, eu, d, 0.02, 6.0, 0.2)
-    for k in range(40):
-        f1, m1, p1 = hydro_forces_body(m, nu[k], eu[k], d[k], 0.02, 6.0, 0.2)
-        assert np.allclose(f1, F[k], rtol=1e-9, atol=1e-9)
-        assert np.allclose(m1, M[k], rtol=1e-9, atol=1e-9)
-        for key in p1:
-            assert np.allclose(p1[key], p[key][k], rtol=1e-9, atol=1e-9, equal_nan=True), key
-    # shapes: (1, 6) in -> (1, 3) out
+def test_shapes():
+    m = model()
+    nu, eu, d = _random_states(4, seed=3)
+    f1, m1, p1 = hydro_forces_body(m, nu[0], eu[0], d[0], 0.02, 6.0, 0.2)
+    assert f1.shape == (3,) and m1.shape == (3,) and p1["leeway_rad"].shape == ()
     f1, m1, _ = hydro_forces_body(m, nu[:1], eu[:1], d[:1])
     assert f1.shape == (1, 3) and m1.shape == (1, 3)
+    F, _, p = hydro_forces_body(m, nu.reshape(2, 2, 6), eu.reshape(2, 2, 3), d.reshape(2, 2))
+    assert F.shape == (2, 2, 3) and p["clr_x_m"].shape == (2, 2)
 
 
 def test_zero_velocity_zero_force():

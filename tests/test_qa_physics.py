@@ -4,7 +4,7 @@ through (tacks, gybes, knock-downs, stopping, going astern or sideways).
 Defect fixed in the QA pass: ``hydro_forces_body`` jumped by ~3.4 kN (YD-41, 6.4 kn) when
 the heel crossed 90 deg, because the immersed span of a foil lying along the surface switched
 from "all wet" to "all dry" (and a foil pointing up out of the water with its root wet was
-counted fully wet). The immersion is now continuous (``forces.hydro.model._wet_span``).
+counted fully wet). The immersion is now continuous (``forces.hydro.body.wet_span1``).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from yachtsim.forces.aero import aero_forces_body, build_aero
 from yachtsim.forces.boat import load_boat
 from yachtsim.forces.constants import KNOT
 from yachtsim.forces.hydro import build_hydro, hydro_forces_body, resistance_orc, righting_arm_m
-from yachtsim.forces.hydro.model import IMMERSION_BAND_M, _wet_span, _wet_span_scalar
+from yachtsim.forces.hydro.body import IMMERSION_BAND_M, wet_span1
 
 BOATS = Path(__file__).resolve().parents[1] / "scenarios" / "boats"
 NAMES = ("yd41", "orc40", "sportboat")
@@ -59,31 +59,24 @@ def test_hydro_continuous_through_90_deg_heel(name) -> None:
 def test_wet_span_hand_values() -> None:
     band = IMMERSION_BAND_M
     # root 1 m deep, pointing down: all wet, CP at 45 % span (unchanged)
-    assert _wet_span(np.array(1.0), np.array(1.0), np.array(2.0))[0] == pytest.approx(2.0)
-    assert _wet_span(np.array(1.0), np.array(1.0), np.array(2.0))[1] == pytest.approx(0.9)
+    assert wet_span1(1.0, 1.0, 2.0)[0] == pytest.approx(2.0)
+    assert wet_span1(1.0, 1.0, 2.0)[1] == pytest.approx(0.9)
     # root 0.5 m above the water, pointing down at 45 deg, span 2: the old static-waterplane
     # answer dry = 0.5 / 0.7071 = 0.7071 m; the band adds band^2 / 8 / 0.7071 (the ramp's
     # triangle) to the wet length
     g = math.sqrt(0.5)
-    wet, cp = _wet_span(np.array(-0.5), np.array(g), np.array(2.0))
+    wet, cp = wet_span1(-0.5, g, 2.0)
     assert wet == pytest.approx(2.0 - 0.5 / g + band / 2 / g, rel=1e-9)
     assert cp == pytest.approx(2.0 - 0.55 * wet)
     # root 0.5 m deep, pointing UP at 30 deg from the surface (depth gradient -0.5): wet for
     # 1.0 m of its 2 m (+ band / 2 / 0.5); it was counted fully wet before
-    wet, cp = _wet_span(np.array(0.5), np.array(-0.5), np.array(2.0))
+    wet, cp = wet_span1(0.5, -0.5, 2.0)
     assert wet == pytest.approx(1.0 + band / 2 / 0.5, rel=1e-9)
     assert cp == pytest.approx(0.45 * wet)
     # lying along the surface: continuous in the gradient
-    w0 = [float(_wet_span(np.array(0.0), np.array(x), np.array(2.0))[0])
+    w0 = [float(wet_span1(0.0, x, 2.0)[0])
           for x in (-1e-4, -1e-8, 0.0, 1e-8, 1e-4)]
     assert max(w0) - min(w0) < 1e-2
-    # scalar twin equals the vectorised one
-    rng = np.random.default_rng(3)
-    for rd, gr, sp in rng.uniform([-1, -1, 0.1], [1, 1, 3], (200, 3)):
-        a = _wet_span(np.array(rd), np.array(gr), np.array(sp))
-        b = _wet_span_scalar(rd, gr, sp)
-        assert float(a[0]) == pytest.approx(b[0], abs=1e-12)
-        assert float(a[1]) == pytest.approx(b[1], abs=1e-12)
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -125,14 +125,38 @@ def test_total_energy_conserved_with_restoring_roll():
     assert np.max(np.abs(e - e[0])) / e[0] < 2e-3
 
 
-def test_coriolis_quadratic_form_is_exact():
+def test_coriolis_equals_fossen_matrices():
+    """coriolis1 written out equals Fossen's C_RB(nu) nu + C_A(nu_r) nu_r built as matrices
+    (eqs. 3.56 / 6.43 about the CG: C = [[0, -S(M11 v + M12 w)], [-S(M11 v + M12 w),
+    -S(M21 v + M22 w)]])."""
     d = full()
+    m = d.mass
+
+    def skew(a):
+        return np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
+    def c_matrix(mm, n):
+        c = np.zeros((6, 6))
+        a1 = mm[:3, :3] @ n[:3] + mm[:3, 3:] @ n[3:]
+        a2 = mm[3:, :3] @ n[:3] + mm[3:, 3:] @ n[3:]
+        c[:3, 3:] = -skew(a1)
+        c[3:, :3] = -skew(a1)
+        c[3:, 3:] = -skew(a2)
+        return c
+
+    m_rb = np.diag([m.mass_kg] * 3 + list(m.inertia_kgm2))
     rng = np.random.default_rng(3)
     nu = rng.standard_normal((4, 6))
-    nur = rng.standard_normal((4, 6))
-    z = np.concatenate([nu, nur], axis=1)
-    q = (z[:, :, None] * z[:, None, :]).reshape(4, 144) @ d._coriolis_q
-    assert np.allclose(q, coriolis_exact(d, nu, nur), atol=1e-8)
+    nur = nu.copy()
+    nur[:, :3] -= rng.standard_normal((4, 3))  # a current
+    got = coriolis_exact(d.with_options(munk=True), nu, nur)
+    for i in range(4):
+        want = c_matrix(m_rb, nu[i]) @ nu[i] + c_matrix(m.m_a, nur[i]) @ nur[i]
+        assert np.allclose(got[i], want, rtol=1e-10, atol=1e-8)
+    # without the Munk moment, the v_r x p1 part of the moments is left out
+    off = coriolis_exact(d, nu, nur)
+    p1 = nur @ m.m_a[:3].T
+    assert np.allclose(got[:, 3:] - off[:, 3:], np.cross(nur[:, :3], p1), atol=1e-8)
 
 
 def test_rhs_mirror_symmetry_full_model():
@@ -152,19 +176,32 @@ def test_rhs_mirror_symmetry_full_model():
     assert np.allclose(xd[1], xd[0] * m, rtol=1e-9, atol=1e-9)
 
 
-def test_single_boat_fast_path_equals_batched_path():
+def test_compiled_step_equals_rk4_over_rhs():
+    """The simulator's compiled RK4 step (actuators linear over the step, the sail set of the
+    step's end) is the classical scheme of ``rk4_step`` over the same right-hand side."""
+    from yachtsim.sim.dynamics import act_rows, current_rows
+    from yachtsim.sim.integrator import step_members
+
     d = full()
-    env = make_env(WindField(tws_ms=12 * KNOT), 1)
+    env = make_env(WindField(tws_ms=12 * KNOT), 3)
+    env.current_ned_ms = np.array([[0.3, -0.2, 0.0]] * 3)
     rng = np.random.default_rng(5)
-    act = {"rudder": np.array([0.07]), "tab": np.zeros(1), "flat": np.array([0.9]),
-           "reef": np.array([0.95]), "crew": np.array([0.8]), "sheet": np.ones(1),
-           "cant": np.zeros(1), "sail_set": np.zeros(1, dtype=int)}
-    for _ in range(4):
-        x = np.zeros((1, 12))
-        x[0, 2] = d.restoring.down0_m + 0.01 * rng.standard_normal()
-        x[0, 3:6] = [-0.35, 0.01, 0.7] + 0.05 * rng.standard_normal(3)
-        x[0, 6:12] = [3.5, -0.3, 0.05, 0.02, 0.01, 0.03] + 0.05 * rng.standard_normal(6)
-        fast = d._rhs1(0.0, x, act, env)
-        tau, parts = d.tau(0.0, x, act, env)
-        slow = d.xdot_from_tau(x, tau, parts["_nu_r"], None, None)
-        assert np.allclose(fast, slow, rtol=1e-12, atol=1e-12)
+    a0 = {"rudder": np.array([0.07, -0.1, 0.0]), "tab": np.zeros(3),
+          "flat": np.array([0.9, 1.0, 0.7]), "reef": np.array([0.95, 1.0, 0.8]),
+          "crew": np.array([0.8, -1.0, 0.0]), "sheet": np.array([1.0, 0.4, 1.0]),
+          "cant": np.zeros(3), "sail_set": np.array([0, 0, -1])}
+    a1 = {k: (v + 0.05 if k != "sail_set" else v) for k, v in a0.items()}
+    x = np.zeros((3, 12))
+    x[:, 2] = d.restoring.down0_m + 0.01 * rng.standard_normal(3)
+    x[:, 3:6] = [-0.35, 0.01, 0.7] + 0.05 * rng.standard_normal((3, 3))
+    x[:, 6:12] = [3.5, -0.3, 0.05, 0.02, 0.01, 0.03] + 0.05 * rng.standard_normal((3, 6))
+    dt = 0.02
+    want = rk4_step(lambda t, y, a: d.rhs(t, y, a, env), 0.0, x, dt, a0, a1)
+    wind = np.empty((3, 3, 2))
+    for i, t in enumerate((0.0, 0.5 * dt, dt)):
+        wind[i, :, 0], wind[i, :, 1] = env.wind_at(t)
+    got, wk = step_members(d.kernel, x, dt, act_rows(a0, 3), act_rows(a1, 3), wind,
+                           current_rows(env, 3))
+    assert np.allclose(got, want, rtol=1e-13, atol=1e-13)
+    tau, _ = d.tau(0.0, x, a0, env)
+    assert np.allclose(wk[:, 62:68], tau, rtol=1e-13, atol=1e-9)

@@ -38,7 +38,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from yachtsim.forces import interp
 from yachtsim.forces.aero.coefficients import AWA_GRID_DEG
-from yachtsim.forces.aero.spinnaker_shape import shape_power
+from yachtsim.forces.aero.spinnaker_shape import shape_power1
+from yachtsim.forces.jit import njit
 
 if TYPE_CHECKING:  # pragma: no cover
     from yachtsim.forces.aero.model import AeroModel
@@ -104,22 +105,149 @@ def f_cdmult(flat: np.ndarray) -> np.ndarray:
     return F_CDMULT_CURVE(flat)
 
 
-def eff_span_corr(roach: np.ndarray, fractionality: np.ndarray, overlap: np.ndarray
-                  ) -> np.ndarray:
+@njit
+def eff_span_corr(roach: float, fractionality: float, overlap: float) -> float:
     """ORC eq. 5.42."""
     return (1.1 + 0.08 * (roach - 0.2)
             + 0.5 * (0.68 + 0.31 * fractionality + 0.075 * overlap - 1.1))
 
 
-def twist_factor(flat: np.ndarray, fractionality: np.ndarray) -> np.ndarray:
+@njit
+def twist_factor(flat: float, fractionality: float) -> float:
     """ORC eq. 5.49 multiplier of Zce."""
     d = 1.0 - flat
     return 1.0 - 0.406 * d - 0.902 * d * (1.0 - fractionality)
 
 
-def jib_twist_m(ftj: np.ndarray, ig_m: float) -> np.ndarray:
+@njit
+def jib_twist_m(ftj: float, ig_m: float) -> float:
     """ORC eq. 5.40: delta CEH = (1 - ftj) 0.05 IG."""
     return (1.0 - ftj) * 0.05 * ig_m
+
+
+# the model's flattened arrays (forces.aero.model.AeroArrays): column order
+SLOT_COLS = ("area", "kp", "z_datum", "zce", "x_ce", "mode", "c_const", "jib", "spin")
+SET_COLS = ("is_jib", "reef_min", "lpg_full", "lpg_knee", "lpg_min", "hoist", "has_headsail",
+            "w_down", "heff_spi", "twist_frac", "z_ref", "x_ref", "spi_area", "spi_ref_lo",
+            "spi_ref_hi", "spi_power_k")
+GLOB_COLS = ("a_fore", "p", "bas", "j", "roach", "hbi", "ig", "any_spinnaker")
+N_COEF = 14
+"""Outputs of :func:`set_coefficients1`, in order: cl, cd, clmax, cd0max, area_m2, zce_m,
+x_ce_m, heff_m, ftj, rfm, reef, kheff, shape, power."""
+COEF_NAMES = ("cl", "cd", "clmax", "cd0max", "area_m2", "zce_m", "x_ce_m", "heff_m", "ftj",
+              "rfm", "reef", "kheff", "shape", "power")
+
+
+@njit
+def reef_factors(sets: np.ndarray, k: int, reef: float) -> tuple[float, float, float]:
+    """(ftj, rfm, reef) of set ``k``: jib sets read ``reef`` as RED/2 (ftj from the upper
+    half, rfm the lower half), the others as REEF clipped to the set's minimum."""
+    reef_o = min(max(reef, sets[k, 1]), 1.0)
+    red = 2.0 * min(max(reef, 0.0), 1.0)
+    if sets[k, 0] > 0.0:
+        return min(max(red - 1.0, 0.0), 1.0), min(red, 1.0), reef_o
+    return 1.0, reef_o, reef_o
+
+
+@njit
+def set_coefficients1(tabc: np.ndarray, slot: np.ndarray, sets: np.ndarray, glob: np.ndarray,
+                      kheff_c: np.ndarray, fcd_knots: np.ndarray, fcd_coef: np.ndarray,
+                      k: int, beta_deg: float, aws_ms: float, flat: float, reef: float,
+                      body: bool, out: np.ndarray) -> None:
+    """Collective coefficients of sail set ``k`` at |AWA| ``beta_deg`` into ``out``
+    (:data:`COEF_NAMES`); the arrays are the model's :class:`forces.aero.model.AeroArrays`.
+    ``body=True`` uses the luffing-tapered lift tables (continuous through AWA 0 and 180).
+    Compiled (``forces.jit``); :func:`sail_set_coefficients` runs it over a batch."""
+    b = min(max(beta_deg, 0.0), 180.0)
+    i0 = int(b) if b < 179.0 else 179  # (a NaN angle stays in the table: NaN out)
+    fr = b - i0
+    ftj, rfm, reef_o = reef_factors(sets, k, reef)
+    lfull, lknee, lmin = sets[k, 2], sets[k, 3], sets[k, 4]
+    lpg = lmin + ftj * (lfull - lmin)
+    s_f = lpg / lfull
+    s_l = min(1.0, lpg / lknee)
+    ns = slot.shape[1]
+    # area factors and height factors by mode (const, main, reef, jib)
+    af0, af1, af2, af3 = 1.0, rfm * rfm, reef_o * reef_o, s_f * s_l
+    hf0, hf1, hf2, hf3 = 1.0, rfm, reef_o, s_l
+    a_jib = 0.0
+    a_ref = 0.0
+    for b_ in range(ns):
+        md = int(slot[k, b_, 5])
+        fa = af0 if md == 0 else (af1 if md == 1 else (af2 if md == 2 else af3))
+        a = slot[k, b_, 0] * fa
+        a_jib += a * slot[k, b_, 7]
+        a_ref += a
+    f_j = (a_jib - min(a_jib, glob[0])) / max(a_jib, 1e-12)
+    shape = power = 1.0
+    if glob[7] > 0.0:
+        shape, power = shape_power1(sets[k, 12], sets[k, 13], sets[k, 14], sets[k, 15], b,
+                                    aws_ms)
+    spm = shape * power
+    clmax = cd0max = kpcl2 = swf = zsum = xsum = jibcd = 0.0
+    kc = 4 if body else 0
+    for b_ in range(ns):
+        md = int(slot[k, b_, 5])
+        fa = af0 if md == 0 else (af1 if md == 1 else (af2 if md == 2 else af3))
+        fh = hf0 if md == 0 else (hf1 if md == 1 else (hf2 if md == 2 else hf3))
+        a = slot[k, b_, 0] * fa
+        c = tabc[k, b_, i0]  # (5, 4): the C1 tables' cubics (forces.interp.horner)
+        cl = c[kc, 0] + fr * (c[kc, 1] + fr * (c[kc, 2] + fr * c[kc, 3]))
+        cd = c[1, 0] + fr * (c[1, 1] + fr * (c[1, 2] + fr * c[1, 3]))
+        bkb = c[2, 0] + fr * (c[2, 1] + fr * (c[2, 2] + fr * c[2, 3]))
+        bks = c[3, 0] + fr * (c[3, 1] + fr * (c[3, 2] + fr * c[3, 3]))
+        jm = slot[k, b_, 7]
+        bk = max(bkb - (slot[k, b_, 6] + jm * f_j) * bks, 0.0)
+        mult = 1.0 + slot[k, b_, 8] * (spm - 1.0)
+        w = bk * a * mult / a_ref
+        clmax += cl * w
+        cd0max += cd * w
+        kpcl2 += slot[k, b_, 1] * cl * cl * w
+        wf = math.sqrt(cl * cl + cd * cd) * w
+        swf += wf
+        zsum += (slot[k, b_, 2] + slot[k, b_, 3] * fh) * wf
+        xsum += slot[k, b_, 4] * wf
+        jibcd += jm * cd * w
+    zc = zsum / swf
+    xc = xsum / swf
+    # effective height (5.42-5.45)
+    p_m, bas, j_m, roach, hbi, ig = glob[1], glob[2], glob[3], glob[4], glob[5], glob[6]
+    mainhead = p_m * rfm + bas
+    hoist = sets[k, 5] * s_l
+    frac = hoist / mainhead
+    overlap = lpg / j_m * sets[k, 6]
+    kt = kheff_c[i0]
+    kh = kt[0] + fr * (kt[1] + fr * (kt[2] + fr * kt[3]))
+    top = 0.5 * (hoist + mainhead) if hoist > mainhead else mainhead
+    heff_up = eff_span_corr(roach, frac, overlap) * kh * (top + hbi)
+    heff = heff_up + sets[k, 7] * (sets[k, 8] * reef_o - heff_up)
+    fl = min(max(flat, 0.0), 1.0)
+    fcdm = interp.cubic1(fcd_knots, fcd_coef, 0.0, 0.0, fl)
+    cd = (cd0max - jibcd + jibcd * fl * fcdm
+          + (kpcl2 + clmax * clmax * a_ref / (math.pi * heff * heff)) * fl * fl * fcdm)
+    zc = (zc - sets[k, 0] * jib_twist_m(ftj, ig)) * twist_factor(fl, sets[k, 9])
+    out[0] = fl * clmax
+    out[1] = cd
+    out[2] = clmax
+    out[3] = cd0max
+    out[4] = a_ref
+    out[5] = zc
+    out[6] = xc
+    out[7] = heff
+    out[8] = ftj
+    out[9] = rfm
+    out[10] = reef_o
+    out[11] = kh
+    out[12] = shape
+    out[13] = power
+
+
+@njit
+def _coefficients_batch(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, k, beta_deg,
+                        aws_ms, flat, reef, body, out):
+    for i in range(k.shape[0]):
+        set_coefficients1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, k[i],
+                          beta_deg[i], aws_ms[i], flat[i], reef[i], body, out[i])
 
 
 def sail_set_coefficients(m: AeroModel, k: np.ndarray, beta_deg: np.ndarray,
@@ -128,72 +256,18 @@ def sail_set_coefficients(m: AeroModel, k: np.ndarray, beta_deg: np.ndarray,
     """Collective coefficients of sail set ``k`` (int (N,)) at |AWA| ``beta_deg`` (N,).
 
     Returns a dict of (N,) arrays: cl, cd, clmax, cd0max, area_m2 (A_ref), zce_m (above the
-    sheerline), x_ce_m (aft of FP), heff_m, ftj, rfm, reef (clipped), kheff, shape, power.
+    sheerline), x_ce_m (aft of FP), heff_m, ftj, rfm, reef (clipped), kheff, shape, power:
+    :func:`set_coefficients1` (compiled) over the batch.
     ``body=True`` uses the luffing-tapered lift tables (continuous through AWA 0 and 180).
     """
-    b = np.clip(beta_deg, 0.0, 180.0)
-    i0 = np.minimum(b.astype(np.intp), 179)
-    fr = b - i0
-    t = interp.horner(m.tabc[k, :, i0], fr[:, None, None])  # (N, S, 5): the C1 tables
-    cl_i = t[..., 4] if body else t[..., 0]
-    cd_i = t[..., 1]
-    isj = m.is_jib_set[k]
-    reef_o = np.clip(reef, m.reef_min[k], 1.0)
-    red = 2.0 * np.clip(reef, 0.0, 1.0)
-    ftj = np.where(isj, np.clip(red - 1.0, 0.0, 1.0), 1.0)
-    rfm = np.where(isj, np.clip(red, 0.0, 1.0), reef_o)
-    lpg_full = m.lpg_full[k]
-    lpg = m.lpg_min[k] + ftj * (lpg_full - m.lpg_min[k])
-    s_f = lpg / lpg_full
-    s_l = np.minimum(1.0, lpg / m.lpg_knee[k])
-    one = np.ones_like(rfm)
-    fac = np.stack([one, rfm * rfm, reef_o * reef_o, s_f * s_l,
-                    one, rfm, reef_o, s_l], axis=-1)  # (N, 8): area factors, height factors
-    mode = m.mode[k]
-    afac = np.take_along_axis(fac, mode, axis=1)
-    hfac = np.take_along_axis(fac, mode + 4, axis=1)
-    area = m.area_full[k] * afac
-    zce = m.z_datum[k] + m.zce_full[k] * hfac
-    jm = m.jib_mask[k]
-    a_jib = (area * jm).sum(axis=1)
-    f_j = (a_jib - np.minimum(a_jib, m.a_fore_m2)) / np.maximum(a_jib, 1e-12)
-    bk = np.maximum(t[..., 2] - (m.c_const[k] + jm * f_j[:, None]) * t[..., 3], 0.0)
-    if m.any_spinnaker:
-        shape, power = _shape_power(m, k, b, aws_ms)
-        mult = 1.0 + m.spin_mask[k] * (shape * power - 1.0)[:, None]
-    else:
-        shape = power = one
-        mult = 1.0
-    a_ref = area.sum(axis=1)
-    w = bk * area * mult / a_ref[:, None]
-    clmax = (cl_i * w).sum(axis=1)
-    cd0max = (cd_i * w).sum(axis=1)
-    kpcl2 = (m.kp[k] * cl_i * cl_i * w).sum(axis=1)
-    wf = np.sqrt(cl_i * cl_i + cd_i * cd_i) * w
-    swf = wf.sum(axis=1)
-    zc = (zce * wf).sum(axis=1) / swf
-    xc = (m.x_ce[k] * wf).sum(axis=1) / swf
-    jibcd = (jm * cd_i * w).sum(axis=1)
-    # effective height (5.42-5.45)
-    mainhead = m.p_m * rfm + m.bas_m
-    hoist = m.hoist_m[k] * s_l
-    frac = hoist / mainhead
-    overlap = lpg / m.j_m * m.has_headsail[k]
-    kh = interp.horner(m.kheff_c[i0], fr)
-    top = np.where(hoist > mainhead, 0.5 * (hoist + mainhead), mainhead)
-    heff_up = eff_span_corr(m.roach, frac, overlap) * kh * (top + m.hbi_m)
-    heff = heff_up + m.w_down[k] * (m.heff_spi_m[k] * reef_o - heff_up)
-    fl = np.clip(flat, 0.0, 1.0)
-    fcdm = F_CDMULT_CURVE(fl)
-    cd = (cd0max - jibcd + jibcd * fl * fcdm
-          + (kpcl2 + clmax * clmax * a_ref / (math.pi * heff * heff)) * fl * fl * fcdm)
-    zc = (zc - isj * (1.0 - ftj) * 0.05 * m.ig_m) * twist_factor(fl, m.twist_frac[k])
-    return {"cl": fl * clmax, "cd": cd, "clmax": clmax, "cd0max": cd0max, "area_m2": a_ref,
-            "zce_m": zc, "x_ce_m": xc, "heff_m": heff, "ftj": ftj, "rfm": rfm,
-            "reef": reef_o, "kheff": kh, "shape": shape, "power": power}
+    a = m.arrays
+    k = np.ascontiguousarray(k, dtype=np.int64).reshape(-1)
+    n = k.shape[0]
 
+    def f(x):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
 
-def _shape_power(m: AeroModel, k: np.ndarray, b: np.ndarray, aws: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    c = m.spi_const[k]  # (N, 4): area, ref_lo, ref_hi, power_k
-    return shape_power(c[:, 0], c[:, 1], c[:, 2], c[:, 3], b, aws)
+    out = np.empty((n, N_COEF))
+    _coefficients_batch(a.tabc, a.slot, a.sets, a.glob, a.kheff_c, a.fcd_knots, a.fcd_coef,
+                        k, f(beta_deg), f(aws_ms), f(flat), f(reef), bool(body), out)
+    return {name: out[:, i] for i, name in enumerate(COEF_NAMES)}

@@ -28,7 +28,8 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from functools import cached_property
+from typing import Any, NamedTuple
 
 import numpy as np
 from yachtsim.forces import interp
@@ -147,7 +148,12 @@ class AeroModel:
     kheff_c: np.ndarray  # (180, 4) C1 cubic of kheff per 1-deg interval
     windage: WindageModel
     info: dict[str, Any] = field(default_factory=dict)
-    fast: Any = field(default=None, repr=False)  # forces.aero.fast.FastTables
+
+    @cached_property
+    def arrays(self) -> AeroArrays:
+        """The model flattened for the compiled kernel (:class:`AeroArrays`), built once
+        (and again for a copy made with ``dataclasses.replace``)."""
+        return aero_arrays(self)
 
     def sail_set_index(self, name: str) -> int:
         """Index of the sail set called ``name`` (UserError listing the sets if unknown)."""
@@ -556,10 +562,45 @@ def _assemble(boat: Boat, sets: list[_Set], warnings: list[str], windage: Windag
         any_spinnaker=bool(arr["sm"].any()), p_m=p, bas_m=bas, i_m=i_m, ig_m=ig, j_m=j,
         hbi_m=hbi, roach=roach, fractionality=frac, a_fore_m2=a_fore, x_mast_m=x_mast,
         kheff_tab=kheff_table(), kheff_c=kheff_coefficients(), windage=windage, info=info)
-    from yachtsim.forces.aero.fast import fast_tables
-
-    object.__setattr__(model, "fast", fast_tables(model))
+    _ = model.arrays  # flattened once, at build time
     return model
 
 
-__all__ = ["AeroModel", "build_aero"]
+class AeroArrays(NamedTuple):
+    """The model flattened into arrays for the compiled kernel (``forces.jit``): columns as
+    ``forces.aero.collective.SLOT_COLS`` / ``SET_COLS`` / ``GLOB_COLS``; ``windage`` as
+    :func:`forces.aero.windage.windage_rows`; f_cdmult as a :func:`forces.interp.cubic1`."""
+
+    tabc: np.ndarray  # (n, S, 180, 5, 4)
+    slot: np.ndarray  # (n, S, 9)
+    sets: np.ndarray  # (n, 16)
+    glob: np.ndarray  # (8,)
+    kheff_c: np.ndarray  # (180, 4)
+    fcd_knots: np.ndarray
+    fcd_coef: np.ndarray
+    windage: np.ndarray  # (K, 11)
+
+
+def aero_arrays(m: AeroModel) -> AeroArrays:
+    """:class:`AeroArrays` of a model (built once by :func:`build_aero`)."""
+    from yachtsim.forces.aero.collective import F_CDMULT_CURVE
+    from yachtsim.forces.aero.windage import windage_rows
+
+    slot = np.stack([m.area_full, m.kp, m.z_datum, m.zce_full, m.x_ce, m.mode.astype(float),
+                     m.c_const, m.jib_mask, m.spin_mask], axis=-1)
+    sets = np.concatenate([np.stack([m.is_jib_set.astype(float), m.reef_min, m.lpg_full,
+                                     m.lpg_knee, m.lpg_min, m.hoist_m, m.has_headsail,
+                                     m.w_down, m.heff_spi_m, m.twist_frac, m.z_ref_m,
+                                     m.x_ref_m], axis=1), m.spi_const], axis=1)
+    glob = np.array([m.a_fore_m2, m.p_m, m.bas_m, m.j_m, m.roach, m.hbi_m, m.ig_m,
+                     float(m.any_spinnaker)])
+    kn, co, _lo, _hi = interp.cubic_arrays(F_CDMULT_CURVE)
+
+    def c(a: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(a, dtype=float)
+
+    return AeroArrays(c(m.tabc), c(slot), c(sets), c(glob), c(m.kheff_c), kn, co,
+                      windage_rows(m.windage))
+
+
+__all__ = ["AeroArrays", "AeroModel", "aero_arrays", "build_aero"]

@@ -23,16 +23,28 @@ projected flow at its own point. Moments are about the body origin.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from yachtsim.forces.aero.collective import sail_set_coefficients
-from yachtsim.forces.aero.fast import body_scalar, orc_scalar
+from yachtsim.forces.aero.collective import (
+    N_COEF,
+    reef_factors,
+    sail_set_coefficients,
+    set_coefficients1,
+)
 from yachtsim.forces.aero.model import AeroModel
-from yachtsim.forces.aero.windage import ELEMENTS, drag_area, element_state
+from yachtsim.forces.aero.windage import (
+    ELEMENTS,
+    drag_area,
+    drag_area1,
+    element_state,
+    element_state1,
+)
 from yachtsim.forces.constants import RHO_AIR
 from yachtsim.forces.errors import UserError
-from yachtsim.forces.wind import apparent_wind_orc, relative_air_components
+from yachtsim.forces.jit import njit
+from yachtsim.forces.wind import apparent_wind_orc, relative_air1
 
 _R2D = 180.0 / np.pi
 
@@ -87,22 +99,6 @@ def aero_orc(model: AeroModel, sail_set: np.ndarray | int, tws_ms: np.ndarray | 
     ``reef``: RED/2 for jib sets, REEF otherwise (see docs/aero.md). Broadcasts.
     """
     m = model
-    args = (tws_ms, twa_rad, boat_speed_ms, heel_rad, flat, reef)
-    if all(type(x) is float or np.size(x) == 1 for x in (sail_set, *args)):
-        # scalar fast path (same formulas in Python floats, forces/aero/fast.py)
-        ki = sail_set if type(sail_set) is int else _sets(m, sail_set).reshape(-1)[0]
-        if not 0 <= ki < len(m.sail_sets):
-            _sets(m, np.asarray(sail_set))
-        shape = np.broadcast_shapes(np.shape(sail_set),
-                                    *[np.shape(x) for x in args if type(x) is not float])
-        fv = [x if type(x) is float else float(np.asarray(x).reshape(-1)[0]) for x in args]
-        o = orc_scalar(m, m.fast.sets[int(ki)], *fv)
-
-        def w(x: float) -> np.ndarray:
-            return np.float64(x) if not shape else np.full(shape, x)  # type: ignore[return-value]
-
-        fields = {f: w(o.pop(f)) for f in _RESULT_FIELDS}
-        return AeroResult(**fields, parts={key: w(val) for key, val in o.items()})
     k0, tws, twa, vs, heel, fl, rf = np.broadcast_arrays(
         _sets(m, sail_set), *(np.asarray(x, dtype=float) for x in
                               (tws_ms, twa_rad, boat_speed_ms, heel_rad, flat, reef)))
@@ -158,13 +154,83 @@ def aero_orc(model: AeroModel, sail_set: np.ndarray | int, tws_ms: np.ndarray | 
         parts=parts)
 
 
-def relative_wind_xy(tws: np.ndarray, twd: np.ndarray, euler: np.ndarray, nu: np.ndarray,
-                     pts: np.ndarray, oz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Body x and y of :func:`forces.wind.apparent_wind_body` for points (N, K, 3) of boats
-    whose states are (N,) (:func:`forces.wind.relative_air_components`)."""
-    vx, vy, _vz, _h = relative_air_components(tws[:, None], twd[:, None], euler[:, None, :],
-                                              nu[:, None, :], pts, oz[:, None])
-    return vx, vy
+# parts of the body view (:func:`body1`), offsets into its ``parts`` row
+BODY_PARTS = {"sails_F": (0, 3), "sails_M": (3, 6), "windage_F": (6, 9), "windage_M": (9, 12),
+              "aws_ms": 12, "awa_rad": 13, "cl": 14, "cd": 15, "area_m2": 16,
+              "ce_body_m": (17, 20), "zce_m": 20, "ftj": 21, "rfm": 22, "reef": 23}
+N_BODY_PARTS = 24
+
+
+@njit
+def body1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, windage, k: int, flat: float,
+          reef: float, tws: float, twd: float, phi: float, theta: float, psi: float, u: float,
+          v: float, w: float, p: float, q: float, r: float, ox: float, oz: float,
+          F: np.ndarray, M: np.ndarray, parts: np.ndarray) -> None:
+    """Aerodynamic force ``F`` (3) and moment ``M`` (3) in body axes about the body origin of
+    one boat, and its :data:`BODY_PARTS` (module docstring; the arrays are the model's
+    ``AeroArrays``). Compiled (``forces.jit``): the simulator's kernel calls it per stage,
+    :func:`aero_forces_body` over a batch."""
+    co = np.empty(N_COEF)
+    ftj, rfm, reef_o = reef_factors(sets, k, reef)
+    # sails: relative air at the set's reference point
+    px, pz = ox - sets[k, 11], oz - sets[k, 10]
+    fx, fy, _fz, _h = relative_air1(tws, twd, phi, theta, psi, u, v, w, p, q, r, px, 0.0, pz,
+                                    oz)
+    vv = math.hypot(fx, fy)
+    awa = math.atan2(-fy, -fx)
+    set_coefficients1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, k,
+                      abs(awa) * _R2D, vv, flat, reef, True, co)
+    cl, cd, a_ref, zc, xc = co[0], co[1], co[4], co[5], co[6]
+    half = 0.5 * RHO_AIR * a_ref * vv
+    sgn = (awa > 0.0) - (awa < 0.0)
+    cdv = half * cd
+    clv = half * cl * sgn
+    sfx = cdv * fx - clv * fy
+    sfy = cdv * fy + clv * fx
+    rx, rz = ox - xc, oz - (glob[5] + zc)
+    # r x F with F = (Fx, Fy, 0), r = (rx, 0, rz)
+    smx, smy, smz = -rz * sfy, rz * sfx, rx * sfy
+    # windage: each element's drag along its own relative air, at its own point
+    sh = abs(math.sin(phi))
+    wfx = wfy = wmx = wmy = wmz = 0.0
+    for i in range(windage.shape[0]):
+        row = windage[i]
+        ze, af, asd = element_state1(row, rfm, sh)
+        ex_, ez_ = ox - row[0], oz - ze
+        ex, ey, _ez, _he = relative_air1(tws, twd, phi, theta, psi, u, v, w, p, q, r, ex_, 0.0,
+                                         ez_, oz)
+        ve = math.hypot(ex, ey)
+        vs = max(ve, 1e-9)
+        dv = 0.5 * RHO_AIR * drag_area1(row, af, asd, -ex / vs, abs(ey) / vs) * ve
+        gx, gy = dv * ex, dv * ey
+        wfx += gx
+        wfy += gy
+        wmx += -ez_ * gy
+        wmy += ez_ * gx
+        wmz += ex_ * gy
+    F[0] = sfx + wfx
+    F[1] = sfy + wfy
+    F[2] = 0.0
+    M[0] = smx + wmx
+    M[1] = smy + wmy
+    M[2] = smz + wmz
+    parts[0], parts[1], parts[2] = sfx, sfy, 0.0
+    parts[3], parts[4], parts[5] = smx, smy, smz
+    parts[6], parts[7], parts[8] = wfx, wfy, 0.0
+    parts[9], parts[10], parts[11] = wmx, wmy, wmz
+    parts[12], parts[13], parts[14], parts[15], parts[16] = vv, awa, cl, cd, a_ref
+    parts[17], parts[18], parts[19] = rx, 0.0, rz
+    parts[20], parts[21], parts[22], parts[23] = zc, ftj, rfm, reef_o
+
+
+@njit
+def _body_batch(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, windage, k, flat, reef,
+                tws, twd, euler, nu, ox, oz, F, M, parts):
+    for i in range(k.shape[0]):
+        body1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, windage, k[i], flat[i],
+              reef[i], tws[i], twd[i], euler[i, 0], euler[i, 1], euler[i, 2], nu[i, 0],
+              nu[i, 1], nu[i, 2], nu[i, 3], nu[i, 4], nu[i, 5], ox[i], oz[i], F[i], M[i],
+              parts[i])
 
 
 def aero_forces_body(model: AeroModel, sail_set: np.ndarray | int, flat: np.ndarray | float,
@@ -176,82 +242,34 @@ def aero_forces_body(model: AeroModel, sail_set: np.ndarray | int, flat: np.ndar
 
     ``euler`` (..., 3) = (phi, theta, psi); ``nu`` (..., 6) body velocities over ground;
     ``origin_x_m`` body origin aft of FP; ``origin_z_m`` body origin above the waterline.
+    :func:`body1` (compiled) over the broadcast batch.
     """
     m = model
     e = np.asarray(euler, dtype=float)
     n = np.asarray(nu, dtype=float)
     scal = (flat, reef, tws_ref_ms, twd_rad, origin_x_m, origin_z_m)
-    if e.size == 3 and n.size == 6 and all(type(x) is float or np.size(x) == 1
-                                           for x in (sail_set, *scal)):
-        # scalar fast path (same formulas in Python floats, forces/aero/fast.py)
-        ki = sail_set if type(sail_set) is int else _sets(m, sail_set).reshape(-1)[0]
-        if not 0 <= ki < len(m.sail_sets):
-            _sets(m, np.asarray(sail_set))
-        shape = np.broadcast_shapes(np.shape(sail_set), e.shape[:-1], n.shape[:-1],
-                                    *[np.shape(x) for x in scal if type(x) is not float])
-        fv = [x if type(x) is float else float(np.asarray(x).reshape(-1)[0]) for x in scal]
-        ev = e.reshape(-1).tolist()
-        F1, M1, p1 = body_scalar(m, m.fast.sets[int(ki)], fv[0], fv[1], fv[2], fv[3], ev[0],
-                                 ev[1], ev[2], tuple(n.reshape(-1).tolist()), fv[4], fv[5])
-        return (np.array(F1).reshape(shape + (3,)), np.array(M1).reshape(shape + (3,)),
-                {key: np.array(val).reshape(shape + np.shape(val)) for key, val in p1.items()})
     kk = _sets(m, sail_set)
     shape = np.broadcast_shapes(kk.shape, e.shape[:-1], n.shape[:-1], *map(np.shape, scal))
     N = int(np.prod(shape)) if shape else 1
 
     def flat1(x: np.ndarray | float) -> np.ndarray:
-        return np.broadcast_to(np.asarray(x, dtype=float), shape).reshape(N)
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float),
+                                                    shape).reshape(N))
 
-    k = np.broadcast_to(kk, shape).reshape(N)
-    fl, rf, tws, twd = flat1(flat), flat1(reef), flat1(tws_ref_ms), flat1(twd_rad)
-    ox, oz = flat1(origin_x_m), flat1(origin_z_m)
-    e = np.broadcast_to(e, shape + (3,)).reshape(N, 3)
-    n = np.broadcast_to(n, shape + (6,)).reshape(N, 6)
-    w = m.windage
-    isj = m.is_jib_set[k]
-    reef_o = np.clip(rf, m.reef_min[k], 1.0)
-    rfm = np.where(isj, np.clip(2.0 * np.clip(rf, 0.0, 1.0), 0.0, 1.0), reef_o)
-    z_e, af, aside = element_state(w, rfm, np.abs(np.sin(e[:, 0])))
-    K = z_e.shape[1]
-    pts = np.zeros((N, K + 1, 3))
-    pts[:, 0, 0] = ox - m.x_ref_m[k]
-    pts[:, 0, 2] = oz - m.z_ref_m[k]
-    pts[:, 1:, 0] = ox[:, None] - w.x_m
-    pts[:, 1:, 2] = oz[:, None] - z_e
-    fx, fy = relative_wind_xy(tws, twd, e, n, pts, oz)
-    vv = np.hypot(fx, fy)
-    vs = np.maximum(vv, 1e-9)
-    # sails
-    awa = np.arctan2(-fy[:, 0], -fx[:, 0])
-    co = sail_set_coefficients(m, k, np.abs(awa) * _R2D, vv[:, 0], fl, rf, body=True)
-    half_rho_a = 0.5 * RHO_AIR * co["area_m2"]
-    # L and D per unit velocity squared; forces = q A (cd u + s cl n), u = f/|f|
-    sgn = np.sign(awa)
-    cdv = half_rho_a * co["cd"] * vv[:, 0]  # times (fx, fy) gives D u
-    clv = half_rho_a * co["cl"] * vv[:, 0] * sgn
-    F = np.zeros((N, 3))
-    F[:, 0] = cdv * fx[:, 0] - clv * fy[:, 0]
-    F[:, 1] = cdv * fy[:, 0] + clv * fx[:, 0]
-    rce = np.zeros((N, 3))
-    rce[:, 0] = ox - co["x_ce_m"]
-    rce[:, 2] = oz - (m.hbi_m + co["zce_m"])
-    Ms = np.cross(rce, F)
-    # windage
-    cda = drag_area(w, af, aside, -fx[:, 1:] / vs[:, 1:], np.abs(fy[:, 1:]) / vs[:, 1:])
-    dv = 0.5 * RHO_AIR * cda * vv[:, 1:]
-    Fw = np.zeros((N, K, 3))
-    Fw[..., 0] = dv * fx[:, 1:]
-    Fw[..., 1] = dv * fy[:, 1:]
-    Mw = np.cross(pts[:, 1:, :], Fw).sum(axis=1)
-    Fw = Fw.sum(axis=1)
-    Ft = (F + Fw).reshape(shape + (3,))
-    Mt = (Ms + Mw).reshape(shape + (3,))
-
-    def r(a: np.ndarray) -> np.ndarray:
-        return a.reshape(shape + a.shape[1:])
-
-    parts = {"sails_F": r(F), "sails_M": r(Ms), "windage_F": r(Fw), "windage_M": r(Mw),
-             "aws_ms": r(vv[:, 0]), "awa_rad": r(awa), "cl": r(co["cl"]), "cd": r(co["cd"]),
-             "area_m2": r(co["area_m2"]), "ce_body_m": r(rce), "zce_m": r(co["zce_m"]),
-             "ftj": r(co["ftj"]), "rfm": r(co["rfm"]), "reef": r(co["reef"])}
-    return Ft, Mt, parts
+    k = np.ascontiguousarray(np.broadcast_to(kk, shape).reshape(N), dtype=np.int64)
+    e = np.ascontiguousarray(np.broadcast_to(e, shape + (3,)).reshape(N, 3))
+    n = np.ascontiguousarray(np.broadcast_to(n, shape + (6,)).reshape(N, 6))
+    F = np.empty((N, 3))
+    M = np.empty((N, 3))
+    P = np.empty((N, N_BODY_PARTS))
+    a = m.arrays
+    _body_batch(a.tabc, a.slot, a.sets, a.glob, a.kheff_c, a.fcd_knots, a.fcd_coef, a.windage,
+                k, flat1(flat), flat1(reef), flat1(tws_ref_ms), flat1(twd_rad), e, n,
+                flat1(origin_x_m), flat1(origin_z_m), F, M, P)
+    parts = {}
+    for key, ix in BODY_PARTS.items():
+        if isinstance(ix, tuple):
+            parts[key] = P[:, ix[0]:ix[1]].reshape(shape + (3,))
+        else:
+            parts[key] = P[:, ix].reshape(shape)
+    return F.reshape(shape + (3,)), M.reshape(shape + (3,)), parts

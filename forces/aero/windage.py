@@ -43,6 +43,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from yachtsim.forces.jit import njit
 
 STEEL_DENSITY = 7850.0
 SPREADER_FACTOR_WINDAGE = 0.2
@@ -117,6 +118,30 @@ def element_state(w: WindageModel, rfm: np.ndarray, sin_heel: np.ndarray
     af = w.af0 + w.af_rfm * r
     aside = w.as0 + w.as_rfm * r + w.as_sin * s
     return z, af, aside
+
+
+def windage_rows(w: WindageModel) -> np.ndarray:
+    """The model's constants as one (K, 11) array for the compiled kernel: x, z0, z_rfm,
+    z_sin, af0, af_rfm, as0, as_rfm, as_sin, cd_front, cd_side per element."""
+    return np.ascontiguousarray(np.stack([w.x_m, w.z0, w.z_rfm, w.z_sin, w.af0, w.af_rfm,
+                                          w.as0, w.as_rfm, w.as_sin, w.cd_front, w.cd_side],
+                                         axis=1), dtype=float)
+
+
+@njit
+def element_state1(row: np.ndarray, rfm: float, sin_heel_abs: float
+                   ) -> tuple[float, float, float]:
+    """(ZCE, A_front, A_side) of one element (a row of :func:`windage_rows`): the compiled
+    form of :func:`element_state`."""
+    return (row[1] + row[2] * rfm + row[3] * sin_heel_abs, row[4] + row[5] * rfm,
+            row[6] + row[7] * rfm + row[8] * sin_heel_abs)
+
+
+@njit
+def drag_area1(row: np.ndarray, af: float, aside: float, cos_b: float, sin_b_abs: float
+               ) -> float:
+    """Cd A_ref of one element (eq. 5.26): the compiled form of :func:`drag_area`."""
+    return row[9] * af * abs(cos_b) + row[10] * aside * sin_b_abs
 
 
 def drag_area(w: WindageModel, af: np.ndarray, aside: np.ndarray, cos_b: np.ndarray,

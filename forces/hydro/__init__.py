@@ -4,13 +4,12 @@ API (docs/hydro.md): :func:`build_hydro`, :func:`resistance_orc`, :func:`hydro_f
 and the righting moment of ORC 4.4 re-exported from :mod:`forces.stability`.
 """
 
+from yachtsim.forces.hydro.body import hull_keel_lift, hydro_forces_body
 from yachtsim.forces.hydro.model import (
     COMPONENTS,
     HydroModel,
     HydroResult,
     build_hydro,
-    hull_keel_lift,
-    hydro_forces_body,
     pitch_radius_of_gyration_m,
     resistance_orc,
 )

@@ -47,6 +47,7 @@ import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat.derive import HullParameters, area_curve_exponent
 from yachtsim.forces.constants import RHO_WATER
+from yachtsim.forces.jit import njit
 
 
 @dataclass(frozen=True)
@@ -162,3 +163,12 @@ def munk_yaw_moment(am: CanoeAddedMass, u_h, v_h, heel_rad):
     moving horizontally at ``u_h`` (along the heading) and ``v_h`` (to starboard) through the
     water, heeled ``heel_rad``: ``N = -(m_y(phi) - m_x) u_h v_h``."""
     return -(lateral_added_mass_kg(am, heel_rad) - am.mx_kg) * u_h * v_h
+
+
+@njit
+def munk_yaw_moment1(mx_kg: float, my_upright_kg: float, my_heeled_kg: float, u_h: float,
+                     v_h: float, heel_rad: float) -> float:
+    """:func:`munk_yaw_moment` for floats, compiled (``forces.jit``): the body forces'
+    kernel calls it with the :class:`CanoeAddedMass` fields."""
+    s2 = math.sin(heel_rad) ** 2
+    return -(my_upright_kg * (1.0 - s2) + my_heeled_kg * s2 - mx_kg) * u_h * v_h

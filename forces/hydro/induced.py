@@ -31,6 +31,7 @@ import math
 import numpy as np
 from yachtsim.forces import interp
 from yachtsim.forces.constants import KNOT
+from yachtsim.forces.jit import njit
 
 ASYM_HEEL_MAX = math.radians(35.0)
 HEEL_MULT_DEG = np.array([0.0, 10.0, 20.0, 90.0])
@@ -59,6 +60,15 @@ def hull_asymmetry_yaw_rad(heel_rad: np.ndarray, bwl_over_tc: float) -> np.ndarr
     35 deg beyond the regression's range."""
     h = np.minimum(np.abs(heel_rad), ASYM_HEEL_MAX)
     return np.radians((0.405 * bwl_over_tc * h) ** 2)
+
+
+@njit
+def hull_asymmetry_yaw1(heel_rad: float, bwl_over_tc: float) -> float:
+    """:func:`hull_asymmetry_yaw_rad` for a float, signed with the heel (compiled)."""
+    if heel_rad == 0.0:
+        return 0.0
+    h = min(abs(heel_rad), ASYM_HEEL_MAX)
+    return math.copysign(math.radians((0.405 * bwl_over_tc * h) ** 2), heel_rad)
 
 
 def heel_multiplier(heel_rad: np.ndarray, drive_over_side: np.ndarray) -> np.ndarray:

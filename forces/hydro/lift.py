@@ -19,21 +19,35 @@ At small angles this reduces to ``CL = a alpha``: the ORC lift-area lines.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from yachtsim.forces.jit import njit
 
 
-def foil_coefficients(alpha: np.ndarray, slope: np.ndarray, cd0: np.ndarray,
-                      alpha_stall: np.ndarray, width: np.ndarray, cd90: np.ndarray,
-                      induced_k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(CL, CD, w) at angle of attack ``alpha`` (rad, any range; broadcasting).
-
-    ``induced_k`` = A / (2 pi Te^2) so that the induced part is ``induced_k CL^2``."""
-    sa = np.sin(alpha)
-    ca = np.cos(alpha)
-    ae = np.arcsin(np.minimum(np.abs(sa), 1.0))  # = min(|alpha|, pi - |alpha|)
-    w = 1.0 / (1.0 + np.exp((ae - alpha_stall) / width))
+@njit
+def foil_coefficients1(alpha: float, slope: float, cd0: float, alpha_stall: float,
+                       width: float, cd90: float, induced_k: float
+                       ) -> tuple[float, float, float]:
+    """(CL, CD, w) at angle of attack ``alpha`` (rad, any range) of one surface (module
+    docstring); ``induced_k`` = A / (2 pi Te^2) so that the induced part is
+    ``induced_k CL^2``. Compiled (``forces.jit``): the body forces' kernel calls it."""
+    sa = math.sin(alpha)
+    ca = math.cos(alpha)
+    ae = math.asin(min(abs(sa), 1.0))  # = min(|alpha|, pi - |alpha|)
+    x = (ae - alpha_stall) / width
+    w = 1.0 / (1.0 + math.exp(x)) if x < 700.0 else 0.0
     cl = (w * slope + (1.0 - w) * cd90) * sa * ca
-    c = np.minimum(np.abs(cl), 0.5)
+    c = min(abs(cl), 0.5)
     cd = (cd0 + w * (0.0016 * c + 0.0032 * c * c + induced_k * cl * cl)
           + (1.0 - w) * cd90 * sa * sa)
     return cl, cd, w
+
+
+def foil_coefficients(alpha, slope, cd0, alpha_stall, width, cd90, induced_k):
+    """:func:`foil_coefficients1` on broadcast arrays (reports and tests)."""
+    args = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in
+                                 (alpha, slope, cd0, alpha_stall, width, cd90, induced_k)))
+    out = np.array([foil_coefficients1(*map(float, v))
+                    for v in zip(*(a.reshape(-1) for a in args), strict=True)]).reshape(-1, 3)
+    return tuple(out[:, i].reshape(args[0].shape) for i in range(3))

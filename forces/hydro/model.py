@@ -1,5 +1,6 @@
-"""The hydrodynamic model: :func:`build_hydro` (once per boat), :func:`resistance_orc` (ORC
-chapter 6, the VPP view) and :func:`hydro_forces_body` (6-DOF body forces for the simulator).
+"""The hydrodynamic model: :func:`build_hydro` (once per boat) and :func:`resistance_orc` (ORC
+chapter 6, the VPP view); the 6-DOF body forces for the simulator are
+:func:`forces.hydro.body.hydro_forces_body`.
 
 See ``docs/hydro.md`` for the API, every formula and every deviation from ORC.
 """
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from yachtsim.forces import interp
@@ -17,8 +19,8 @@ from yachtsim.forces.constants import NU_WATER, RHO_WATER, G
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.hydro import dsyhs, induced, propeller, residuary, transom, viscous, waves
 from yachtsim.forces.hydro import heel as heel_drag
-from yachtsim.forces.hydro.added_mass import CanoeAddedMass, canoe_added_mass, munk_yaw_moment
-from yachtsim.forces.hydro.lift import foil_coefficients
+from yachtsim.forces.hydro.added_mass import CanoeAddedMass, canoe_added_mass
+from yachtsim.forces.hydro.body import HydroArrays, hydro_arrays
 from yachtsim.forces.stability.righting import StabilityModel, build_stability
 
 FN_STEP = 0.0025
@@ -137,7 +139,6 @@ class HydroModel:
     has_rudder: bool
     n_hull_keel: int
     inv_sqrt_gl: float
-    scalar_cache: tuple = ()  # per-foil float tuples for the batch-of-one path
     canoe_added_mass: CanoeAddedMass | None = None  # Munk moment (forces.hydro.added_mass)
     notes: tuple[str, ...] = ()
     validity: tuple[str, ...] = ()
@@ -146,6 +147,12 @@ class HydroModel:
     fn_curves: interp.Cubic | None = None  # C1 curves of Fn on LSM1, channels FN_CHANNELS
     wsa_heel: interp.Cubic | None = None  # C1 heeled wetted-area factor vs |heel|
     raw_energy: interp.Cubic | None = None  # C1 f(Vt) of eq. 6.62 vs TWS (kn)
+
+    @cached_property
+    def arrays(self) -> HydroArrays:
+        """The body model flattened for the compiled kernel (``forces.hydro.body``), built
+        once (and again for a copy made with ``dataclasses.replace``)."""
+        return hydro_arrays(self, FN_STEP, HEEL_STEP_DEG)
 
     @property
     def rm4_m(self) -> float:
@@ -190,53 +197,6 @@ def _foil_root_z(f: Foil, hp: HullParameters, kind: str) -> float:
     if f.z_root_m is not None:
         return f.z_root_m
     return -hp.tc_m if kind in ("keel", "board") else 0.0
-
-
-IMMERSION_BAND_M = 0.05  # depth band over which a foil section goes from dry to wet (m)
-
-
-def _p_wet(x):
-    """Antiderivative of a section's wet fraction vs x = its depth + IMMERSION_BAND_M / 2 (m):
-    0 higher than the band above the static waterline, a linear ramp across it, 1 below the
-    waterline (a section at or below the waterline is fully wet, as in the ORC view)."""
-    hw = 0.5 * IMMERSION_BAND_M
-    xc = np.clip(x, -hw, hw)
-    return (xc + hw) ** 2 / (2.0 * IMMERSION_BAND_M) + np.maximum(x - hw, 0.0)
-
-
-def _wet_span(root_depth, grad, span):
-    """Immersed length of a straight foil (root depth, depth gradient along the span, span)
-    and the span position of its centre of pressure (45 % of the wet length from its
-    root-side end). Continuous in heel, also when the foil lies along the surface (heel
-    through 90 deg) or points up out of the water; the same formulas in
-    :func:`_wet_span_scalar`."""
-    root_depth = root_depth + 0.5 * IMMERSION_BAND_M
-    gs = grad * span
-    small = np.abs(gs) < 1e-6
-    ramp = np.clip((root_depth + 0.5 * gs) / IMMERSION_BAND_M + 0.5, 0.0, 1.0) * span
-    quot = (_p_wet(root_depth + gs) - _p_wet(root_depth)) / np.where(small, 1.0, grad)
-    wet = np.clip(np.where(small, ramp, quot), 0.0, span)
-    t = np.clip(0.5 + gs / IMMERSION_BAND_M, 0.0, 1.0)
-    s_cp = t * (span - 0.55 * wet) + (1.0 - t) * 0.45 * wet
-    return wet, s_cp
-
-
-def _wet_span_scalar(rd: float, grad: float, span: float) -> tuple[float, float]:
-    hw = 0.5 * IMMERSION_BAND_M
-
-    def pw(x: float) -> float:
-        xc = min(max(x, -hw), hw)
-        return (xc + hw) ** 2 / (2.0 * IMMERSION_BAND_M) + max(x - hw, 0.0)
-
-    rd += hw
-    gs = grad * span
-    if abs(gs) < 1e-6:
-        wet = min(max((rd + 0.5 * gs) / IMMERSION_BAND_M + 0.5, 0.0), 1.0) * span
-    else:
-        wet = (pw(rd + gs) - pw(rd)) / grad
-    wet = min(max(wet, 0.0), span)
-    t = min(max(0.5 + gs / IMMERSION_BAND_M, 0.0), 1.0)
-    return wet, t * (span - 0.55 * wet) + (1.0 - t) * 0.45 * wet
 
 
 def _immersed_fraction(root_depth: np.ndarray, lat: np.ndarray, incl: np.ndarray,
@@ -721,14 +681,6 @@ def _build_body(boat: Boat, hp: HullParameters, kw: dict, keel_span: float, cant
         has_rudder=any(x > 0 for x in rud),
         n_hull_keel=2 if "keel" in names else 1,
         inv_sqrt_gl=1.0 / math.sqrt(G * kw["lsm1_m"]),
-        scalar_cache=tuple(
-            (float(roots[k][0]), float(roots[k][1]), float(roots[k][2]), float(span_dir[k][1]),
-             float(span_dir[k][2]), float(spans[k]), float(cp_x[k]), float(normals[k][1]),
-             float(normals[k][2]), float(slopes[k]), float(cd0[k]), float(stall[k]),
-             float(width[k]), float(cd90[k]), float(ind_k[k]),
-             float(0.5 * rho * spd[k] ** 2 * areas[k]), bool(rud[k]), float(tab_gain[k]),
-             k > 0)
-            for k in range(len(names))),
     )
 
 
@@ -849,281 +801,6 @@ def resistance_orc(model: HydroModel, speed_ms, heel_rad, side_force_N, tws_ms,
                        length_composite_m=L, wetted_area_m2=wsa, side_force_hull_N=f_h,
                        side_force_appendages_N=f_a, effective_draft_m=te_a + 0 * v,
                        cl_keel=cl_k, cl_rudder=cl_r)
-
-
-# --------------------------------------------------------------------------------------
-# body forces (simulator)
-
-
-def hydro_forces_body(model: HydroModel, nu_r, euler, rudder_rad, tab_rad=0.0,
-                      origin_x_m=None, origin_z_m=0.0):
-    """Hydrodynamic force and moment in body axes about the body origin (see docs/hydro.md).
-
-    ``nu_r`` (..., 6) water-relative (u, v, w, p, q, r); ``euler`` (..., 3) (phi, theta, psi);
-    ``rudder_rad`` (...) rudder angle (+: bow turns to starboard); ``tab_rad`` keel trim-tab
-    angle (same sign convention as the rudder); the origin lies ``origin_x_m`` aft of FP
-    (default LCB) and ``origin_z_m`` above the waterline. Returns (F (...,3), M (...,3), parts).
-
-    Written component by component (no np.cross / np.stack on the hot path) for speed.
-    """
-    m = model
-    nu_r = np.asarray(nu_r, float)
-    ox = m.origin_x_default_m if origin_x_m is None else origin_x_m
-    oz = origin_z_m
-    if nu_r.size == 6 and np.size(euler) == 3 and np.size(rudder_rad) == 1 \
-            and np.size(tab_rad) == 1 and np.size(ox) == 1 and np.size(oz) == 1:
-        return _body_scalar(m, nu_r, euler, rudder_rad, tab_rad, float(ox), float(oz))
-    u, v, w, p, q, r = (nu_r[..., k, None] for k in range(6))  # (..., 1)
-    phi = np.asarray(euler, float)[..., 0]
-    # ---- lifting surfaces (..., nf) ----------------------------------------------------
-    roots = m.foil_root_m
-    sdy, sdz = m.foil_span_dir[:, 1], m.foil_span_dir[:, 2]
-    sh = np.sin(phi)[..., None]
-    ch = np.cos(phi)[..., None]
-    # immersed span at heel (static waterplane): root depth and depth gradient along span
-    root_depth = roots[:, 1] * sh - roots[:, 2] * ch
-    grad = sdy * sh + sdz * ch
-    span = m.foil_span_m
-    wet, s_cp = _wet_span(root_depth, grad, span)
-    mask = m.foil_wet_mask  # 0 for the hull: always wet
-    wet = span - (span - wet) * mask
-    s_cp = 0.45 * span + (s_cp - 0.45 * span) * mask
-    ox = np.asarray(ox, float)
-    oz = np.asarray(oz, float)
-    rx = ox[..., None] - (roots[:, 0] + m.foil_cp_x_m)  # (nf,) or (..., nf)
-    ry = roots[:, 1] + sdy * s_cp
-    rz = (oz[..., None] - roots[:, 2]) + sdz * s_cp
-    upx = u + q * rz - r * ry
-    upy = v + r * rx - p * rz
-    upz = w + p * ry - q * rx
-    ny, nz = m.foil_normal[:, 1], m.foil_normal[:, 2]
-    a = upx
-    b = upy * ny + upz * nz
-    spd2 = a * a + b * b
-    sp = np.sqrt(spd2) + 1e-9
-    alpha = np.arctan2(b, a)
-    if m.hull_asym_foil:
-        b0 = np.sign(phi) * induced.hull_asymmetry_yaw_rad(phi, m.bwl_over_tc)
-        alpha = alpha - m.foil_hull_mask * b0[..., None]
-    rud = np.asarray(rudder_rad, float)[..., None]
-    tab = np.asarray(tab_rad, float)[..., None]
-    alpha = alpha + m.foil_tab_gain * tab
-    ik = m.keel_index
-    if ik >= 0 and m.has_rudder:
-        # keel downwash at the rudder from the keel's attached-flow lift
-        ak = alpha[..., ik]
-        cl_k = m.foil_slope[ik] * np.sin(ak) * np.cos(ak)
-        alpha = alpha + m.foil_rudder * (rud - (m.downwash_k * cl_k)[..., None])
-    else:
-        alpha = alpha + m.foil_rudder * rud
-    cl, cd, wgt = foil_coefficients(alpha, m.foil_slope, m.foil_cd0, m.foil_stall,
-                                    m.foil_width, m.foil_cd90, m.foil_induced_k)
-    qf = m.foil_qcoef * spd2 * (wet / span)
-    # lift along (b x - a n)/|U|, drag along -(a x + b n)/|U|
-    fx = qf * (cl * b - cd * a) / sp
-    fn_ = -qf * (cl * a + cd * b) / sp
-    fy = fn_ * ny
-    fz = fn_ * nz
-    # ---- canoe-body resistance: bilinear table in (Fn on LSM1, |heel|) -----------------
-    hx = ox - m.hull_point_m[0]
-    hz = oz - m.hull_point_m[2]
-    uhx = u[..., 0] + q[..., 0] * hz
-    uhy = v[..., 0] + r[..., 0] * hx - p[..., 0] * hz
-    vh = np.sqrt(uhx * uhx + uhy * uhy)
-    tf = vh * m.inv_sqrt_gl / FN_STEP
-    i = np.minimum(tf.astype(int), len(m.fn_grid) - 2)
-    tf = tf - i
-    th = np.abs(phi) * (1.0 / math.radians(HEEL_STEP_DEG))
-    j = np.minimum(th.astype(int), len(HEEL_GRID_DEG) - 2)
-    th = np.minimum(th - j, 1.0)
-    t = m.hull_resistance_n
-    r0 = t[i, j] + (t[i, j + 1] - t[i, j]) * th
-    r1 = t[i + 1, j] + (t[i + 1, j + 1] - t[i + 1, j]) * th
-    res = r0 + (r1 - r0) * tf
-    # forward resistance along the flow, fading with cos^2 of the hull drift (crossflow of a
-    # sliding hull is the hull surface's post-stall drag)
-    k = res * uhx * uhx / (vh * vh * vh + 1e-12)
-    frx = -k * uhx
-    fry = -k * uhy
-    F = np.empty(phi.shape + (3,))
-    M = np.empty(phi.shape + (3,))
-    F[..., 0] = fx.sum(-1) + frx
-    F[..., 1] = fy.sum(-1) + fry
-    F[..., 2] = fz.sum(-1)
-    M[..., 0] = (ry * fz - rz * fy).sum(-1) - hz * fry
-    M[..., 1] = (rz * fx - rx * fz).sum(-1) + hz * frx
-    M[..., 2] = (rx * fy - ry * fx).sum(-1) + hx * fry
-    if m.canoe_added_mass is not None:
-        # Munk couple of the canoe body about the vertical (forces.hydro.added_mass), from
-        # the horizontal water-relative velocity of the hull point (LCB) in the heading
-        # frame; into body axes along the vertical (-s_theta, c_theta s_phi, c_theta c_phi)
-        th = np.asarray(euler, float)[..., 1]
-        sf, cf, st_, ct = np.sin(phi), np.cos(phi), np.sin(th), np.cos(th)
-        u0, v0, w0 = uhx, uhy, w[..., 0] - q[..., 0] * hx
-        nz_ = munk_yaw_moment(m.canoe_added_mass, ct * u0 + st_ * (sf * v0 + cf * w0),
-                              cf * v0 - sf * w0, phi)
-        M[..., 0] += -st_ * nz_
-        M[..., 1] += ct * sf * nz_
-        M[..., 2] += ct * cf * nz_
-    # ---- parts (cheap views; (...) shaped) ----------------------------------------------
-    nh = m.n_hull_keel
-    yhk = fy[..., :nh]
-    ysum = yhk.sum(-1)
-    xb = ox[..., None] - rx[..., :nh]
-    den = np.where(np.abs(ysum) > 1e-6, ysum, 1.0)
-    ri = m.foil_rudder_idx
-    parts = {
-        "leeway_rad": np.arctan2(v[..., 0], u[..., 0]),
-        "clr_x_m": np.where(np.abs(ysum) > 1e-6, (yhk * xb).sum(-1) / den, np.nan),
-        "lift_hull_keel_N": ysum,
-        "rudder_alpha_rad": alpha[..., ri[0]] if len(ri) else 0.0 * ysum,
-        "rudder_lift_N": (qf[..., ri] * cl[..., ri]).sum(-1),
-        "rudder_drag_N": (qf[..., ri] * cd[..., ri]).sum(-1),
-        "resistance_N": res,
-        "induced_N": (qf * wgt * m.foil_induced_k * cl * cl).sum(-1),
-    }
-    return F, M, parts
-
-
-def _body_scalar(m: HydroModel, nu_r: np.ndarray, euler, rudder_rad, tab_rad, ox: float,
-                 oz: float):
-    """Batch-of-one fast path of :func:`hydro_forces_body` in plain floats (same formulas;
-    ``tests/test_hydro_body.py`` checks it against the vectorised path)."""
-    shape = nu_r.shape[:-1]
-    u, v, w, p, q, r = (float(x) for x in nu_r.reshape(6))
-    phi = float(np.asarray(euler, float).reshape(3)[0])
-    rud = float(np.asarray(rudder_rad).reshape(()))
-    tab = float(np.asarray(tab_rad).reshape(()))
-    c = m.scalar_cache
-    sh, ch = math.sin(phi), math.cos(phi)
-    b0 = 0.0
-    if m.hull_asym_foil:
-        hh = min(abs(phi), induced.ASYM_HEEL_MAX)
-        b0 = math.copysign(math.radians((0.405 * m.bwl_over_tc * hh) ** 2), phi) if phi else 0.0
-    fxs = fys = fzs = mxs = mys = mzs = 0.0
-    ysum = yx = 0.0
-    rl = rd = ind = 0.0
-    r_alpha = 0.0
-    eps = 0.0
-    first_rudder = True
-    for k, f in enumerate(c):
-        (x0, y0, z0, sdy, sdz, span, cpx, ny, nz, slope, cd0, stall, width, cd90, indk, qc,
-         is_r, tabg, wet_mask) = f
-        wet, s_cp = span, 0.45 * span
-        if wet_mask:
-            wet, s_cp = _wet_span_scalar(y0 * sh - z0 * ch, sdy * sh + sdz * ch, span)
-        rx = ox - (x0 + cpx)
-        ry = y0 + sdy * s_cp
-        rz = (oz - z0) + sdz * s_cp
-        upx = u + q * rz - r * ry
-        upy = v + r * rx - p * rz
-        upz = w + p * ry - q * rx
-        a = upx
-        b = upy * ny + upz * nz
-        spd2 = a * a + b * b
-        sp = math.sqrt(spd2) + 1e-9
-        alpha = math.atan2(b, a)
-        if k == 0:
-            alpha -= b0
-        alpha += tabg * tab
-        if k == m.keel_index and m.has_rudder:
-            eps = m.downwash_k * slope * math.sin(alpha) * math.cos(alpha)
-        if is_r:
-            alpha += rud - eps
-        sa, ca = math.sin(alpha), math.cos(alpha)
-        ae = math.asin(min(abs(sa), 1.0))
-        x = (ae - stall) / width
-        wg = 1.0 / (1.0 + math.exp(x)) if x < 700 else 0.0
-        cl = (wg * slope + (1.0 - wg) * cd90) * sa * ca
-        cc = min(abs(cl), 0.5)
-        cd = (cd0 + wg * (0.0016 * cc + 0.0032 * cc * cc + indk * cl * cl)
-              + (1.0 - wg) * cd90 * sa * sa)
-        qf = qc * spd2 * (wet / span)
-        fx = qf * (cl * b - cd * a) / sp
-        fnn = -qf * (cl * a + cd * b) / sp
-        fy = fnn * ny
-        fz = fnn * nz
-        fxs += fx
-        fys += fy
-        fzs += fz
-        mxs += ry * fz - rz * fy
-        mys += rz * fx - rx * fz
-        mzs += rx * fy - ry * fx
-        if k < m.n_hull_keel:
-            ysum += fy
-            yx += fy * (ox - rx)
-        if is_r:
-            rl += qf * cl
-            rd += qf * cd
-            if first_rudder:
-                r_alpha = alpha
-                first_rudder = False
-        ind += qf * wg * indk * cl * cl
-    hx = ox - m.hull_point_m[0]
-    hz = oz - m.hull_point_m[2]
-    uhx = u + q * hz
-    uhy = v + r * hx - p * hz
-    vh = math.sqrt(uhx * uhx + uhy * uhy)
-    tf = vh * m.inv_sqrt_gl / FN_STEP
-    i = min(int(tf), len(m.fn_grid) - 2)
-    tf -= i
-    th = abs(phi) / math.radians(HEEL_STEP_DEG)
-    j = min(int(th), len(HEEL_GRID_DEG) - 2)
-    th = min(th - j, 1.0)
-    t = m.hull_resistance_n
-    r0 = t[i, j] + (t[i, j + 1] - t[i, j]) * th
-    r1 = t[i + 1, j] + (t[i + 1, j + 1] - t[i + 1, j]) * th
-    res = float(r0 + (r1 - r0) * tf)
-    kk = res * uhx * uhx / (vh * vh * vh + 1e-12)
-    frx, fry = -kk * uhx, -kk * uhy
-    mxs, mys, mzs = mxs - hz * fry, mys + hz * frx, mzs + hx * fry
-    ca = m.canoe_added_mass
-    if ca is not None:  # the Munk couple, as in the vectorised path
-        th = float(np.asarray(euler, float).reshape(3)[1])
-        sth, cth = math.sin(th), math.cos(th)
-        wh = w - q * hx  # the hull point's velocity (uhx, uhy, wh), as the vectorised path
-        nz_ = float(munk_yaw_moment(ca, cth * uhx + sth * (sh * uhy + ch * wh),
-                                    ch * uhy - sh * wh, phi))
-        mxs += -sth * nz_
-        mys += cth * sh * nz_
-        mzs += cth * ch * nz_
-    F = np.array([fxs + frx, fys + fry, fzs]).reshape(shape + (3,))
-    M = np.array([mxs, mys, mzs]).reshape(shape + (3,))
-    if shape == ():  # numpy scalars: np.full costs ~1 us each on this per-step path
-        def full(val: float) -> np.ndarray:
-            return np.float64(val)  # type: ignore[return-value]
-    else:
-        def full(val: float) -> np.ndarray:
-            return np.full(shape, val)
-    parts = {
-        "leeway_rad": full(math.atan2(v, u)),
-        "clr_x_m": full(yx / ysum if abs(ysum) > 1e-6 else np.nan),
-        "lift_hull_keel_N": full(ysum),
-        "rudder_alpha_rad": full(r_alpha),
-        "rudder_lift_N": full(rl),
-        "rudder_drag_N": full(rd),
-        "resistance_N": full(res),
-        "induced_N": full(ind),
-    }
-    return F, M, parts
-
-
-def hull_keel_lift(model: HydroModel, speed_ms, leeway_rad, heel_rad):
-    """Hull-plus-keel (and board) side force and its centre of lateral resistance as functions
-    of leeway, heel and speed, in the ORC view (leeway > 0 to leeward, heel > 0 to leeward;
-    lift > 0 to windward). Returns (lift_N, clr_x_m aft of FP). Rudder excluded (rudder 0,
-    its own surface in :func:`hydro_forces_body`)."""
-    v = np.asarray(speed_ms, float)
-    lee = np.asarray(leeway_rad, float)
-    heel = np.asarray(heel_rad, float)
-    v, lee, heel = np.broadcast_arrays(v, lee, heel)
-    nu = np.zeros(v.shape + (6,))
-    nu[..., 0] = v * np.cos(lee)
-    nu[..., 1] = -v * np.sin(lee)  # starboard tack: sliding to port
-    eu = np.zeros(v.shape + (3,))
-    eu[..., 0] = -heel
-    _, _, parts = hydro_forces_body(model, nu, eu, np.zeros(v.shape))
-    return parts["lift_hull_keel_N"], parts["clr_x_m"]
 
 
 def pitch_radius_of_gyration_m(boat: Boat, hp: HullParameters | None = None) -> float:

@@ -28,13 +28,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from yachtsim.forces.boat.derive import HullParameters, crew_weight_kg
 from yachtsim.forces.boat.model import Boat
 from yachtsim.forces.constants import DEG, KNOT, RHO_WATER, G
 from yachtsim.forces.errors import UserError
-from yachtsim.forces.interp import Cubic, pchip
+from yachtsim.forces.interp import Cubic, cubic1, cubic_arrays, pchip
+from yachtsim.forces.jit import njit
 
 FT = 0.3048
 
@@ -65,6 +67,11 @@ class StabilityModel:
     source: str
     water_ballast_moment_kgm: float = 0.0  # ORC 3.4.4: tank weight x 0.9 crew arm
     notes: tuple[str, ...] = ()
+
+    @cached_property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The model flattened for the compiled kernel (:func:`stability_arrays`)."""
+        return stability_arrays(self)
 
 
 def default_rm1_kgm(hp: HullParameters, sa_m2: float, ha_m: float) -> float:
@@ -266,34 +273,65 @@ def limit_of_positive_stability_deg(model: object) -> float:
     return float(np.degrees(h[k] + (h[k + 1] - h[k]) * gz[k] / (gz[k] - gz[k + 1])))
 
 
-def righting_arm_scalar(model: object, heel_rad: float) -> float:
-    """:func:`righting_arm_m` for one Python float (the simulator's single-boat path)."""
+STAB_COLS = ("gz_slope_lo", "gz_slope_hi", "displacement_kg", "crew_moment_kgm", "rmv_coef",
+             "ballast_kg", "ballast_depth_m", "cant_rad", "water_ballast_moment_kgm", "dss_coef",
+             "dss_cap_nm")
+
+
+def stability_arrays(model: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(GZ knots, GZ cubic coefficients, :data:`STAB_COLS`) of a model: the arguments of
+    :func:`righting_moment1` (the compiled kernel's form)."""
     s = _stab(model)
+    kn, co, lo, hi = cubic_arrays(s.gz)
+    sc = np.array([lo, hi, s.displacement_kg, s.crew_moment_kgm, s.rmv_coef, s.ballast_kg,
+                   s.ballast_depth_m, s.cant_rad, s.water_ballast_moment_kgm, s.dss_coef,
+                   s.dss_cap_nm], dtype=float)
+    return kn, co, sc
+
+
+@njit
+def righting_arm1(gz_knots: np.ndarray, gz_coef: np.ndarray, sc: np.ndarray,
+                  heel_rad: float) -> float:
+    """:func:`righting_arm_m` for one float (compiled): the same C1 GZ interpolant."""
     a = abs(heel_rad)
     if a > math.pi:
         a = 2 * math.pi - a
-    g = s.gz.scalar(a)
+    g = cubic1(gz_knots, gz_coef, sc[0], sc[1], a)
     return g if heel_rad >= 0 else -g
+
+
+@njit
+def righting_moment1(gz_knots: np.ndarray, gz_coef: np.ndarray, sc: np.ndarray,
+                     heel_rad: float, speed_ms: float, crew: float) -> float:
+    """:func:`righting_moment` ``total_Nm`` for floats, compiled (``forces.jit``): the
+    simulator's restoring calls it every RK4 stage."""
+    sgn = 1.0 if heel_rad >= 0 else -1.0
+    a = abs(heel_rad)
+    ca = math.cos(a)
+    total = sc[2] * G * righting_arm1(gz_knots, gz_coef, sc, heel_rad)
+    total += sgn * crew * sc[3] * G * ca + sgn * sc[4] * abs(speed_ms) * a
+    if sc[5] > 0 and sc[7] > 0:
+        total += sgn * sc[5] * G * sc[6] * (
+            math.sin(sc[7]) * ca - (1 - math.cos(sc[7])) * math.sin(a))
+    if sc[8] > 0:
+        total += sgn * sc[8] * G * ca
+    if sc[9] > 0:
+        total += sgn * min(sc[9] * speed_ms * speed_ms * ca, sc[10])
+    return total
+
+
+def righting_arm_scalar(model: object, heel_rad: float) -> float:
+    """:func:`righting_arm1` for a model and a Python float."""
+    kn, co, sc = _stab(model).arrays
+    return righting_arm1(kn, co, sc, float(heel_rad))
 
 
 def righting_moment_scalar(model: object, heel_rad: float, speed_ms: float,
                            crew: float = 1.0) -> float:
-    """:func:`righting_moment` ``total_Nm`` for Python floats (the simulator's one-boat path;
-    tested equal to the array function, ``tests/test_stability_righting.py``)."""
-    s = _stab(model)
-    sgn = 1.0 if heel_rad >= 0 else -1.0
-    a = abs(heel_rad)
-    ca = math.cos(a)
-    total = s.displacement_kg * G * righting_arm_scalar(s, heel_rad)
-    total += sgn * crew * s.crew_moment_kgm * G * ca + sgn * s.rmv_coef * abs(speed_ms) * a
-    if s.ballast_kg > 0 and s.cant_rad > 0:
-        total += sgn * s.ballast_kg * G * s.ballast_depth_m * (
-            math.sin(s.cant_rad) * ca - (1 - math.cos(s.cant_rad)) * math.sin(a))
-    if s.water_ballast_moment_kgm > 0:
-        total += sgn * s.water_ballast_moment_kgm * G * ca
-    if s.dss_coef > 0:
-        total += sgn * min(s.dss_coef * speed_ms * speed_ms * ca, s.dss_cap_nm)
-    return total
+    """:func:`righting_moment1` for a model and Python floats (tested equal to the array
+    function, ``tests/test_sim_mass.py``)."""
+    kn, co, sc = _stab(model).arrays
+    return righting_moment1(kn, co, sc, float(heel_rad), float(speed_ms), float(crew))
 
 
 def righting_moment(model: object, heel_rad: np.ndarray, speed_ms: np.ndarray,
