@@ -119,6 +119,8 @@ def test_close_hauled_edge_converges_where_a_steady_state_exists():
     p = solve_polar(BOATS / "yd41.toml", tws_kn=(26, 27), twa_deg=(37, 38))
     assert p.converged.tolist() == [[True, True], [False, False]]
     assert 4.5 < p.speed_kn[0, 0] < 5.5
+    assert p.meta["solver"]["rescued"] >= 1  # found from the margin's speed root
+    assert p.meta["solver"]["no_equilibrium"] == 2
     assert p.status[1] == ["no_equilibrium", "no_equilibrium"]
     assert p.meta["drive_margin"][1][1] == pytest.approx(-0.0156, abs=0.0005)
     assert "drive 1.6 % short of drag" in not_converged_lines(p)[-1]
