@@ -43,6 +43,7 @@ from yachtsim.logs.imports.track import KN, Track
 from yachtsim.sim.estimation.kalman import EstimatedState
 from yachtsim.sim.estimation.manoeuvres import smoothed_twd
 from yachtsim.sim.estimation.true_wind import wrap_pi
+from yachtsim.sim.live.start import StartLine, line_status
 
 _D2R = math.pi / 180.0
 WHATIFS = ("keep-heading", "keep-rudder", "tack", "gybe", "twa:DEG", "SCENARIO.toml")
@@ -285,15 +286,6 @@ def helm_for(whatif: str, track: Track, est: EstimatedState, t0_s: float) -> Hel
 
 
 # -------------------------------------------------------------------------- comparison
-def _line_distance(north, east, p1, p2, windward):
-    """Signed distance to the start line; + = behind (on the side away from the wind)."""
-    d = np.array([p2[0] - p1[0], p2[1] - p1[1]])
-    nrm = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
-    if nrm @ windward < 0:
-        nrm = -nrm  # normal towards the wind (the course side)
-    return -((north - p1[0]) * nrm[0] + (east - p1[1]) * nrm[1])
-
-
 def compare_tracks(
     rec: dict[str, np.ndarray], sim: dict[str, np.ndarray], twd_rad: float, upwind: bool,
     boat_length_m: float, course_deg: float | None = None,
@@ -344,14 +336,15 @@ def compare_tracks(
             row["mark_gained_m"] = float(g_m[i])
     out["series"] = series
     if start_line is not None and gun_s is not None:
-        p1, p2 = start_line
+        line = StartLine(start_line[0], start_line[1], gun_s)
         res: dict[str, Any] = {"gun_t_s": gun_s}
         for name, tr in (("recorded", rec), ("simulated", sim)):
             tt = tr["t_s"]
             if tt[0] <= gun_s <= tt[-1]:
                 n_g = float(np.interp(gun_s, tt, tr["north_m"]))
                 e_g = float(np.interp(gun_s, tt, tr["east_m"]))
-                res[f"{name}_to_line_m"] = float(_line_distance(n_g, e_g, p1, p2, windward))
+                res[f"{name}_to_line_m"] = line_status(line, gun_s, n_g, e_g, 0.0, 0.0,
+                                                       twd_rad)["to_line_m"]
             else:
                 res[f"{name}_to_line_m"] = None
         if res["recorded_to_line_m"] is not None and res["simulated_to_line_m"] is not None:
