@@ -217,6 +217,19 @@ def test_stale_parts_of_dead_processes(tmp_path: Path) -> None:
     assert len(files.stale_parts(tmp_path)) == 2
 
 
+def test_own_temporary_with_a_random_token_of_digits_is_not_stale(tmp_path: Path,
+                                                                    monkeypatch) -> None:
+    """The random token is six hex digits, all decimal about 6 % of the time ((10/16)^6): the
+    first name parser then read the token as the PID of a dead writer, and the test above
+    failed now and then. Forced here, so it is checked on every run, not by chance."""
+    monkeypatch.setattr(files.secrets, "token_hex", lambda n: "123456"[: 2 * n])
+    mine = files.temp_name(tmp_path / "a.mcap")
+    mine.write_text("x")
+    assert mine.name == f".a.mcap.{os.getpid()}.123456.part"
+    assert files.part_target(mine) == (tmp_path / "a.mcap", os.getpid())
+    assert files.stale_parts(tmp_path) == []
+
+
 def test_writing_an_output_removes_its_own_stale_temporaries(tmp_path: Path) -> None:
     stale_json = tmp_path / ".p.json.999999999.abcdef.part"
     stale_mcap = tmp_path / ".r.mcap.999999999.abcdef.part"

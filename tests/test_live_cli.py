@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import os
 import select
+import signal
 import socket
 import subprocess
 import sys
@@ -134,24 +135,42 @@ def test_realtime_run_sends_nmea_and_obeys_a_control_datagram(tmp_path):
 
 @pytest.mark.slow
 def test_two_processes_see_each_other_as_ais_targets(tmp_path):
+    """The follower sails 8 s of sim time once it has heard the master; the master sails until
+    both have seen the other's AIS position and static reports and the follower is done (at
+    most 120 s of sim time), then is stopped with SIGTERM: the test waits on those conditions,
+    not on a wall-clock guess of how long the two start-ups take on a loaded machine."""
     na, nb = listener(), listener()
     pa, pb = free_port(), free_port()
     b = live(str(SCN / "start-yd41-b.toml"), "--follow", "--duration", "8", "--realtime", "4",
-             "--peer", f"udp://127.0.0.1:{pa}", "--peer-listen", str(pb), "--nmea",
-             f"udp://127.0.0.1:{nb.getsockname()[1]}", "--no-log", "--json",
+             "--peer", f"udp://127.0.0.1:{pa}", "--peer-listen", str(pb), "--peer-wait", "120",
+             "--nmea", f"udp://127.0.0.1:{nb.getsockname()[1]}", "--no-log", "--json",
              stdout=subprocess.PIPE)
-    a = live(str(SCN / "start-yd41.toml"), "--duration", "24", "--realtime", "4", "--peer",
+    a = live(str(SCN / "start-yd41.toml"), "--duration", "120", "--realtime", "4", "--peer",
              f"udp://127.0.0.1:{pb}", "--peer-listen", str(pa), "--nmea",
              f"udp://127.0.0.1:{na.getsockname()[1]}", "-o", str(tmp_path / "a.mcap"),
              "--json", stdout=subprocess.PIPE)
     la: list[tuple[float, str]] = []
     lb: list[tuple[float, str]] = []
-    deadline = time.monotonic() + 90
-    while (a.poll() is None or b.poll() is None) and time.monotonic() < deadline:
+    seen: dict[str, set[int]] = {"a": set(), "b": set()}  # AIS message types of the other boat
+
+    def note(lines: list[tuple[float, str]], start: int, key: str) -> None:
+        for _t, x in lines[start:]:
+            if x.startswith("!AIVDM"):
+                seen[key].add(pyais.decode(x).asdict()["msg_type"])
+
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and a.poll() is None:
         select.select([na, nb], [], [], 0.1)
+        n0a, n0b = len(la), len(lb)
         drain(na, la)
         drain(nb, lb)
-    ra, rb = json.loads(a.communicate(timeout=30)[0]), json.loads(b.communicate(timeout=30)[0])
+        note(la, n0a, "a")
+        note(lb, n0b, "b")
+        if b.poll() is not None and {18, 24} <= seen["a"] and {18, 24} <= seen["b"]:
+            break
+    if a.poll() is None:
+        a.send_signal(signal.SIGTERM)  # stops like Ctrl-C: the log and the report are complete
+    ra, rb = json.loads(a.communicate(timeout=60)[0]), json.loads(b.communicate(timeout=60)[0])
     drain(na, la)
     drain(nb, lb)
     for s in (na, nb):
