@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pynmea2
 import pytest
-from yachtsim.sim.api import setup_scenario
+from yachtsim.sim.api import Controls, setup_scenario
 from yachtsim.sim.live.clock import SimClock
 from yachtsim.sim.live.commands import CommandError, parse_datagram, parse_json, parse_nmea
 from yachtsim.sim.live.inputs import UdpControl, decode_keys, keys_to_commands, parse_udp_url
@@ -113,12 +113,20 @@ def test_rudder_datagram_turns_to_starboard_within_a_second():
     assert ctl.received == 1 and ctl.invalid == 0 and s.commands == 1
     assert not s.helm.engaged and s.helm.describe() == "HELM +10"
     assert obs(s, "rudder_deg") > 9.0
-    # 10 deg of rudder on the 12-kn beat: about 1.95 deg/s and 0.96 deg of heading after 1 s
-    # at the steady heel of 26.6 deg (the autotrim keeps the VPP's ORC trim, flat before reef,
-    # so the heel holds; it used to fall to 24 deg in that second, which turned the boat
-    # faster: 2.3 deg/s, more than 1 deg)
-    assert obs(s, "yaw_rate_deg_s") > 1.5
+    # The datagram acts within the step it arrives in: the same as 10 deg of rudder commanded
+    # straight to the simulator from t = 0 (same actuator rate), to within one 20 ms step.
+    direct = make()
+    hd0 = obs(direct, "heading_deg")
+    for _ in range(round(1.0 / direct.sim.dt_s)):
+        direct.sim.step(Controls(rudder_deg=10.0))
+    turned_direct = (obs(direct, "heading_deg") - hd0 + 180) % 360 - 180
     turned = (obs(s, "heading_deg") - h0 + 180) % 360 - 180
+    assert abs(turned - turned_direct) <= direct.sim.dt_s * obs(direct, "yaw_rate_deg_s") + 1e-9
+    # 10 deg of rudder on the 12-kn starboard beat (a luff): the rudder reaches 10 deg in about
+    # 0.7 s, then 3.8 deg/s and 1.63 deg of heading after 1 s at 21 deg of heel (main cea0cd5,
+    # 2026-12-18); 1.95 deg/s and 0.96 deg at the 26.6 deg of heel of an earlier trim model. The
+    # floors below hold for both; a command acting 0.5 s late turns the boat about 0.25 deg.
+    assert obs(s, "yaw_rate_deg_s") > 1.5
     baseline = (h_base - h0 + 180) % 360 - 180
     assert turned > 0.8 and turned - baseline > 0.8
 
