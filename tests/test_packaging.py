@@ -99,3 +99,31 @@ def test_wheel_holds_one_top_level_package_with_its_data(tmp_path):
             "print(b.__file__); print(b.load_boat(p).name)")
     where, _name = _run(code, tmp_path, str(site)).splitlines()
     assert Path(where).is_relative_to(site)
+
+
+@pytest.mark.slow
+def test_editable_install_maps_every_folder_to_the_checkout(tmp_path):
+    """``pip install -e .`` (the README's development install) in a fresh venv: the package
+    and the shipped data import from the checkout's folders, from outside the checkout."""
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True,
+                   timeout=120)
+    py = venv / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
+    # this interpreter's pip, installing into the new venv
+    out = subprocess.run([sys.executable, "-m", "pip", "--python", str(py), "install", "-q",
+                          "--no-deps", "-e", str(ROOT)], capture_output=True, text=True,
+                         timeout=600)
+    assert out.returncode == 0, out.stderr
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    code = ("import yachtsim, yachtsim.scenarios as s, yachtsim.cli, importlib.util as u;"
+            "print(s.__file__); print(yachtsim.cli.__file__);"
+            "print(*(u.find_spec('yachtsim.' + n).origin for n in yachtsim.SUBPACKAGES),"
+            " sep='\\n')")
+    res = subprocess.run([str(py), "-c", code], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    got = [Path(x) for x in res.stdout.split()]
+    assert got[0] == ROOT / "scenarios" / "__init__.py"
+    assert got[1] == ROOT / "yachtsim" / "cli" / "__init__.py"
+    assert got[2:] == [ROOT / n / "__init__.py" for n in yachtsim.SUBPACKAGES]
+    assert (Path(got[0]).parent / "boats" / "yd41.toml").is_file()

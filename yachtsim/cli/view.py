@@ -207,6 +207,6 @@ def run(args: argparse.Namespace) -> int:
         if spawn and not spawned:
             where = (where + "; " if where else "") + "no viewer could be started"
         if args.spawn and not display:
-            where = (where + "; " if where else "") + "no display for --spawn"
-        print(f"{src}: {summary.get('kind')} {where}".rstrip())
+            where = (where + "; " if where else "") + "no display for --spawn: no viewer started"
+        print(f"{src} ({summary.get('kind')}): {where or 'nothing written'}")
     return 0
