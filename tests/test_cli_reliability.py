@@ -73,6 +73,33 @@ def test_a_name_stands_for_a_shipped_file_and_a_path_wins(tmp_path, capsys, monk
     assert rc == 2 and "did you mean 'tack'?" in err
 
 
+def test_every_boat_and_scenario_argument_takes_a_shipped_name():
+    """`yachtsim live start-yd41` as `yachtsim run tack`: every command's BOAT / SCENARIO
+    argument (positional or an option named --boat) goes through the shipped-name type."""
+    import argparse
+
+    from yachtsim.cli.main import build_parser
+    from yachtsim.cli.shipped import boat_arg, scenario_arg
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    wrong, seen = [], set()
+
+    def walk(name: str, parser: argparse.ArgumentParser) -> None:
+        for a in parser._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                for n, p in a.choices.items():
+                    walk(f"{name} {n}", p)
+            elif a.dest in ("scenario", "boat"):
+                seen.add(name)
+                if a.type is not (scenario_arg if a.dest == "scenario" else boat_arg):
+                    wrong.append(f"{name} {a.dest}")
+
+    for n, p in sub.choices.items():
+        walk(n, p)
+    assert not wrong, wrong
+    assert {"run", "live", "polar", "certificate", "replay"} <= seen
+
+
 # ------------------------------------------------------------------ help and misspellings
 def test_misspelled_option_shows_the_commands_usage_and_the_closest_option(capsys):
     rc, _, err = _run(["run", "tack", "--realtme", "1"], capsys)

@@ -13,6 +13,8 @@ DEFAULT_PEER_PORT = 10200
 
 
 def register(sub: Any) -> None:
+    from yachtsim.cli.shipped import scenario_arg
+
     p = sub.add_parser(
         "live", help="sail a scenario in real time: steer it, see it in race software, race a "
         "second boat",
@@ -22,8 +24,9 @@ def register(sub: Any) -> None:
         "show it in rerun or Foxglove, sail against a second `yachtsim live` or a recorded "
         "track, start from any instant of a recording. The session is logged to MCAP "
         "(default runs/live-<scenario>-<UTC time>.mcap); `yachtsim replay` reads it.")
-    p.add_argument("scenario", help="scenario TOML file (its duration_s is not used: see "
-                   "--duration)")
+    p.add_argument("scenario", type=scenario_arg,
+                   help="scenario TOML file or the name of a shipped scenario (`yachtsim "
+                   "scenarios`; its duration_s is not used: see --duration)")
     p.add_argument("--duration", metavar="S", type=float, default=None,
                    help="stop after S seconds of sim time (default: run until stopped)")
     p.add_argument("--realtime", metavar="FACTOR", type=float, default=1.0,
