@@ -119,6 +119,11 @@ def place_output(tmp: str | os.PathLike[str], path: str | os.PathLike[str], *,
             tmp.unlink()
 
 
+def make_output_folder(path: str | os.PathLike[str]) -> Path:
+    """Create a folder of outputs (``runs/``, a sweep's journal); one line if it cannot be."""
+    return _files.make_folder(path, error=UserError)
+
+
 def output_error(path: str | os.PathLike[str], exc: OSError) -> UserError:
     """The one-line error of a failed write of ``path``."""
     return UserError(_files._why_not_written(Path(path), exc))

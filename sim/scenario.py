@@ -488,9 +488,14 @@ def scenario_from_dict(data: dict[str, Any], path: Path) -> Scenario:
     if not boat_path.exists():
         raise UserError(f"{path}: boat = {data['boat']!r}: no such boat file (looked next to "
                         "the scenario, in the current folder and in the package's scenarios/)")
-    return Scenario(path=path, data=data, name=str(data.get("name", path.stem)),
-                    boat_path=boat_path, duration_s=float(data["duration_s"]),
-                    dt_s=float(data.get("dt_s", 0.02)), seed=int(data.get("seed", 0)),
-                    controller=str(data.get("controller", "autopilot")),
-                    manoeuvres=list(data.get("manoeuvres", [])),
-                    sea=str(data.get("sea", "orc")))
+    scn = Scenario(path=path, data=data, name=str(data.get("name", path.stem)),
+                   boat_path=boat_path, duration_s=float(data["duration_s"]),
+                   dt_s=float(data.get("dt_s", 0.02)), seed=int(data.get("seed", 0)),
+                   controller=str(data.get("controller", "autopilot")),
+                   manoeuvres=list(data.get("manoeuvres", [])),
+                   sea=str(data.get("sea", "orc")))
+    if data.get("start"):
+        from yachtsim.sim.live.start import start_line_from_scenario
+
+        start_line_from_scenario(scn)  # the line's geometry, the same check for every command
+    return scn

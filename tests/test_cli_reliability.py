@@ -212,6 +212,29 @@ def test_run_on_a_full_disk_keeps_no_partial_log(tmp_path, capsys, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scn.toml"]
 
 
+def test_a_folder_of_outputs_on_a_read_only_file_system_is_one_line(tmp_path, capsys,
+                                                                     monkeypatch):
+    """runs/ of `run` and `sweep`, a sweep's journal folder: the folder cannot be made (root
+    ignores file modes, so a read-only file system is what a test can stand for)."""
+    scn = _short_scenario(tmp_path)
+    monkeypatch.chdir(tmp_path)
+
+    def read_only(self, *args, **kw):
+        raise OSError(errno.EROFS, "Read-only file system", str(self))
+
+    monkeypatch.setattr(Path, "mkdir", read_only)
+    rc, _, err = _run(["run", scn], capsys)
+    assert rc == 2 and err.strip() == "yachtsim: error: runs: not written: . is on a " \
+        "read-only file system"
+    rc, _, err = _run(["sweep", "rig-height"], capsys)
+    assert rc == 2 and err.strip() == "yachtsim: error: runs: not written: . is on a " \
+        "read-only file system"
+    rc, _, err = _run(["sweep", "rig-height", "-o", "s.csv", "--serial"], capsys)
+    assert rc == 2 and err.strip() == "yachtsim: error: s.csv.journal: not written: . is on " \
+        "a read-only file system"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["scn.toml"]
+
+
 # ------------------------------------------------------------------ outputs replacing inputs
 def test_generate_never_replaces_the_boat_it_reads(tmp_path, capsys):
     boat = tmp_path / "boat.off"  # a boat file (TOML) with an offsets file's suffix

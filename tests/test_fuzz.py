@@ -282,6 +282,11 @@ ISSUE_SCENARIOS = [  # issue 21 items 6-8: (changes, fragment)
     ({"initial.sail_set": -5}, "initial.sail_set = -5: a sail-set index"),
     ({"outputs.origin_lon_deg": 200.0},
      "outputs.origin_lon_deg = 200.0: must be between -180 and 180 deg"),
+    ({"start.pin_deg": [59.47, 200.0], "start.committee_deg": [59.471, 200.002]},
+     "start.pin_deg = [59.47, 200.0]: [lat, lon] in degrees, latitude between -90 and 90, "
+     "longitude between -180 and 180"),  # as yachtsim live and sweep refuse it
+    ({"start.pin_m": [0.0, 0.0], "start.committee_m": [1.0, 1.0]},
+     "start: the line is 1.4 m long; allowed 5 to 5000 m"),
     ({"wind.ramp_kn_per_s": 0.1, "wind.ramp_start_s": 50.0, "wind.ramp_end_s": 10.0},
      "wind.ramp_end_s = 10.0: must not be before wind.ramp_start_s = 50.0"),
     ({"wind.ramp_kn_per_s": -1.0, "duration_s": 20.0},

@@ -281,6 +281,19 @@ def _why_not_written(p: Path, exc: OSError) -> str:
     return f"{p}: not written: {_reason(exc)}"
 
 
+def make_folder(path: str | os.PathLike[str], *, error: ErrorType) -> Path:
+    """Create an output folder (one level; an existing folder is fine); a failure (read-only,
+    full, no permission, a file in the way) is ``error`` with one line."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise error(f"{p}: is a file; a folder of outputs goes there")
+    try:
+        p.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise error(_why_not_written(p, exc)) from None
+    return p
+
+
 def _first_file(folder: Path) -> Path:
     for parent in (folder, *folder.parents):
         if parent.exists() and not parent.is_dir():

@@ -86,9 +86,10 @@ def start_line_from_scenario(scn: Any, origin: tuple[float, float] | None = None
             from yachtsim.logs.frames import geodetic_to_ned
 
             lat, lon = (float(x) for x in sec[f"{end}_deg"])
-            if not (-90 <= lat <= 90 and -180 <= lon <= 360):
+            if not (-90 <= lat <= 90 and -180 <= lon <= 180):  # as outputs.origin_*_deg
                 raise UserError(f"{scn.path}: start.{end}_deg = {sec[f'{end}_deg']}: [lat, lon] "
-                                "in degrees")
+                                "in degrees, latitude between -90 and 90, longitude between "
+                                "-180 and 180")
             nn, ee, _ = geodetic_to_ned(lat, lon, 0.0, origin[0], origin[1], 0.0)
             n, e = float(nn), float(ee)
             if math.hypot(n, e) > 50_000:

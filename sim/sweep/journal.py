@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from yachtsim.forces.errors import UserError
-from yachtsim.forces.files import write_text_atomic
+from yachtsim.forces.files import make_output_folder, write_text_atomic
 
 FORMAT = "yachtsim-sweep-journal"
 
@@ -81,7 +81,7 @@ class Journal:
         elif resume:
             raise UserError(f"{folder}: no journal to resume (the sweep finished, or never "
                             "started); run it without --resume")
-        folder.mkdir(exist_ok=True)
+        make_output_folder(folder)
         if not meta.exists():
             write_text_atomic(meta, json.dumps({"format": FORMAT, "fingerprint": fp}) + "\n")
         return cls(folder, fp)

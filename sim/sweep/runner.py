@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from yachtsim.forces.files import write_text_atomic
+from yachtsim.forces.files import make_output_folder, write_text_atomic
 from yachtsim.sim.sweep.design import SAMPLED
 from yachtsim.sim.sweep.engine import Engine, Progress, run_sweep
 from yachtsim.sim.sweep.journal import Journal, fingerprint
@@ -96,7 +96,7 @@ def _write_files(spec: SweepSpec, variants: list[Variant], outcomes: dict[int, A
                  folder: Path) -> list[Path]:
     """One certificate per variant: ``<boat file>.txt`` for a plain fleet, else
     ``<variant>[-<boat file>].txt``."""
-    folder.mkdir(exist_ok=True)
+    make_output_folder(folder)
     plain_fleet = bool(spec.fleet) and spec.parameter_names == ("boat",)
     width = len(str(max(len(variants) - 1, 0)))
     written = []

@@ -66,18 +66,14 @@ def _default_log_path(name: str) -> Path:
     import re
 
     from yachtsim.forces.errors import UserError
+    from yachtsim.forces.files import make_output_folder
 
     stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
     d = Path("runs")
     if d.exists() and not d.is_dir():
         raise UserError(f"{d}: is a file; the default log folder runs/ must be a folder "
                         "(or give -o FILE.mcap)")
-    try:
-        d.mkdir(exist_ok=True)
-    except OSError as exc:
-        from yachtsim.forces.files import output_error
-
-        raise output_error(d / "x.mcap", exc) from None
+    make_output_folder(d)
     safe = re.sub(r"[^A-Za-z0-9._+-]+", "_", name).strip("._") or "run"
     p = d / f"{safe[:80]}-{stamp}.mcap"
     i = 1
@@ -122,8 +118,8 @@ def _check_size(scn, args) -> None:
                         "computing); shorten the run, take a larger dt, or raise --max-steps")
     if wall > NOTE_WALL_S and not args.json:
         print(f"yachtsim: note: estimated wall time {_duration_text(wall)} ({steps:,} steps "
-              f"x {members} member(s){f', paced at x{args.realtime:g}' if args.realtime else ''})",
-              file=sys.stderr)
+              f"x {members} member(s){f', paced at x{args.realtime:g}' if args.realtime else ''}"
+              "; an idle machine's speed, longer on a busy one)", file=sys.stderr)
 
 
 def _note_stale_parts(folder: Path) -> None:

@@ -165,6 +165,7 @@ def _sweep_file(text: str) -> str:
 def _output_path(args: argparse.Namespace, spec: Any) -> Path:
     from yachtsim.cli.common import check_distinct_outputs, check_output_path
     from yachtsim.forces.errors import UserError
+    from yachtsim.forces.files import make_output_folder
     from yachtsim.sim.sweep.journal import journal_dir
     from yachtsim.sim.sweep.results import FORMATS
     from yachtsim.sim.sweep.runner import outputs
@@ -181,7 +182,7 @@ def _output_path(args: argparse.Namespace, spec: Any) -> Path:
     if args.check:
         return output
     if not args.output:
-        output.parent.mkdir(exist_ok=True)
+        make_output_folder(output.parent)
     check_output_path(output, args.force, inputs)
     for extra in outputs(spec, output)[1:]:
         if extra.exists() and not (args.force or args.resume):
