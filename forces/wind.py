@@ -159,6 +159,40 @@ def apparent_wind_body(tws_ref_ms: ArrayLike, twd_rad: ArrayLike, euler: ArrayLi
     return np.stack([vx, vy, vz], axis=-1), height
 
 
+_LOGREF = math.log(ZREF_M / Z0_M)
+
+
+@njit
+def air_frame1(twd_rad: float, phi: float, theta: float, psi: float
+               ) -> tuple[float, float, float, float, float, float]:
+    """The attitude's part of :func:`relative_air1`, shared by every point of one boat: the
+    body-frame direction of the air's velocity per unit speed (``R^T (-cos TWD, -sin TWD, 0)``)
+    and the body-frame row of the down axis (``R[2, :]``: a point's depth below the origin is
+    this row dotted with its body coordinates). Compiled."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    an, ae = -math.cos(twd_rad), -math.sin(twd_rad)
+    return (cp * ct * an + sp * ct * ae,
+            (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae,
+            (sp * sf + cp * cf * st) * an + (-cp * sf + st * sp * cf) * ae,
+            -st, ct * sf, ct * cf)
+
+
+@njit
+def relative_air_at1(frame: tuple[float, float, float, float, float, float],
+                     tws_ref_ms: float, u: float, v: float, w: float, p: float, q: float,
+                     r: float, rx: float, ry: float, rz: float, origin_z_m: float
+                     ) -> tuple[float, float, float, float]:
+    """(vx, vy, vz, height) of :func:`relative_air1` at one point, from the boat's
+    :func:`air_frame1`: ``R^T v_air(h) - (v + omega x r)`` with the log profile (eq. 7.1) at
+    the point's height ``h``. Compiled."""
+    bx, by, bz, dx, dy, dz = frame
+    h = origin_z_m - (dx * rx + dy * ry + dz * rz)
+    vt = tws_ref_ms * (math.log(max(h, Z_MIN_M) / Z0_M) / _LOGREF)
+    return (vt * bx - (u + q * rz - r * ry), vt * by - (v + r * rx - p * rz),
+            vt * bz - (w + p * ry - q * rx), h)
+
+
 @njit
 def relative_air1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, psi: float,
                   u: float, v: float, w: float, p: float, q: float, r: float, rx: float,
@@ -166,16 +200,8 @@ def relative_air1(tws_ref_ms: float, twd_rad: float, phi: float, theta: float, p
                   ) -> tuple[float, float, float, float]:
     """:func:`relative_air_components` for one boat and one point, compiled
     (``forces.jit``): (vx, vy, vz, height) of :func:`apparent_wind_body`."""
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    h = origin_z_m - (-st * rx + ct * sf * ry + ct * cf * rz)
-    vt = tws_ref_ms * (math.log(max(h, Z_MIN_M) / Z0_M) / math.log(ZREF_M / Z0_M))
-    an, ae = -vt * math.cos(twd_rad), -vt * math.sin(twd_rad)
-    bx = cp * ct * an + sp * ct * ae
-    by = (-sp * cf + cp * st * sf) * an + (cp * cf + sf * st * sp) * ae
-    bz = (sp * sf + cp * cf * st) * an + (-cp * sf + st * sp * cf) * ae
-    return (bx - (u + q * rz - r * ry), by - (v + r * rx - p * rz),
-            bz - (w + p * ry - q * rx), h)
+    return relative_air_at1(air_frame1(twd_rad, phi, theta, psi), tws_ref_ms, u, v, w, p, q,
+                            r, rx, ry, rz, origin_z_m)
 
 
 @njit

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.boat import Boat
 from yachtsim.forces.constants import DEG
+from yachtsim.forces.jit import njit
 
 NAMES = ("rudder", "tab", "flat", "reef", "crew", "sheet", "cant")
 
@@ -56,54 +57,55 @@ def with_overrides(specs: dict[str, ActuatorSpec], over: dict[str, dict[str, flo
     return out
 
 
-_TABLES: dict[tuple[int, float], tuple] = {}
-
-
-def _table(specs: dict[str, ActuatorSpec], dt: float) -> tuple:
-    key = (id(specs), dt)
-    tab = _TABLES.get(key)
-    if tab is None or tab[0] is not specs:
-        names = tuple(n for n in NAMES if n in specs)
-        lo = np.array([specs[n].lo for n in names])[:, None]
-        hi = np.array([specs[n].hi for n in names])[:, None]
-        rates = [np.asarray(specs[n].rate, float) * dt for n in names]
-        if all(r.ndim == 0 for r in rates):
-            lim = np.array(rates)[:, None]
-        else:  # a rate per ensemble member ([ensemble] rudder_rate_deg_s): (k, n)
-            width = max(r.size for r in rates)
-            lim = np.stack([np.broadcast_to(r, (width,)) for r in rates])
-        k = np.array([1.0 - math.exp(-dt / specs[n].lag_s) if specs[n].lag_s > 0 else 1.0
-                      for n in names])[:, None]
-        tab = (specs, names, lo, hi, lim, k)
-        _TABLES[key] = tab
-    return tab
-
-
 def advance(specs: dict[str, ActuatorSpec], act: dict[str, NDArray],
             cmd: dict[str, NDArray], dt: float) -> dict[str, NDArray]:
-    """Actuator values after ``dt`` given the commands (new dict; ``sail_set`` is copied).
-
-    All actuators are advanced together as one (k, n) array."""
-    _, names, lo, hi, lim, k = _table(specs, dt)
-    names = tuple(nm for nm in names if nm in act)
-    if len(names) != lo.shape[0]:  # a partial actuator set (tests): slow path
-        out: dict[str, NDArray] = {}
-        for name, a in act.items():
-            if name == "sail_set":
-                out[name] = np.asarray(cmd.get(name, a))
-                continue
-            s = specs[name]
-            c = np.clip(cmd.get(name, a), s.lo, s.hi)
-            kk = 1.0 - math.exp(-dt / s.lag_s) if s.lag_s > 0 else 1.0
-            da = np.clip((c - a) * kk, -np.asarray(s.rate) * dt, np.asarray(s.rate) * dt)
-            out[name] = np.clip(a + da, s.lo, s.hi)
-        return out
-    a = np.array([act[nm] for nm in names], dtype=float)
-    c = np.array([cmd.get(nm, act[nm]) for nm in names], dtype=float)
-    c = np.minimum(np.maximum(c, lo), hi)
-    da = np.minimum(np.maximum((c - a) * k, -lim), lim)
-    new = np.minimum(np.maximum(a + da, lo), hi)
-    out = {nm: new[i] for i, nm in enumerate(names)}
-    if "sail_set" in act:
-        out["sail_set"] = np.asarray(cmd.get("sail_set", act["sail_set"]))
+    """Actuator values after ``dt`` given the commands (new dict; ``sail_set`` is copied):
+    :func:`follow1` element by element (the simulator's step calls :func:`advance1`)."""
+    out: dict[str, NDArray] = {}
+    for name, a in act.items():
+        if name == "sail_set":
+            out[name] = np.asarray(cmd.get(name, a))
+            continue
+        if name not in specs:
+            continue
+        s = specs[name]
+        a = np.asarray(a, dtype=float)
+        c = np.broadcast_to(np.asarray(cmd.get(name, a), dtype=float), a.shape)
+        lim = np.broadcast_to(np.asarray(s.rate, dtype=float) * dt, a.shape)
+        k = 1.0 - math.exp(-dt / s.lag_s) if s.lag_s > 0 else 1.0
+        out[name] = np.array([follow1(s.lo, s.hi, float(li), k, float(ai), float(ci))
+                              for ai, ci, li in zip(a.reshape(-1), c.reshape(-1),
+                                                    lim.reshape(-1), strict=True)]
+                             ).reshape(a.shape)
     return out
+
+
+def spec_rows(specs: dict[str, ActuatorSpec], dt: float, n: int) -> NDArray:
+    """(n, 7, 4): per member and actuator (:data:`NAMES`) lo, hi, the rate limit per step and
+    the lag factor ``1 - exp(-dt / tau)``, for :func:`advance1`."""
+    out = np.empty((n, len(NAMES), 4))
+    for j, nm in enumerate(NAMES):
+        s = specs[nm]
+        out[:, j, 0] = s.lo
+        out[:, j, 1] = s.hi
+        out[:, j, 2] = np.broadcast_to(np.asarray(s.rate, float) * dt, (n,))
+        out[:, j, 3] = 1.0 - math.exp(-dt / s.lag_s) if s.lag_s > 0 else 1.0
+    return out
+
+
+@njit
+def follow1(lo: float, hi: float, lim: float, k: float, a: float, c: float) -> float:
+    """One actuator after one step (module docstring): the command clipped to the range, the
+    lag's exact step ``(c - a) k`` (``k = 1 - exp(-dt / tau)``) limited to ``lim`` (rate x dt),
+    the result clipped to the range. Compiled."""
+    c = min(max(c, lo), hi)
+    da = min(max((c - a) * k, -lim), lim)
+    return min(max(a + da, lo), hi)
+
+
+@njit
+def advance1(spec: NDArray, a: NDArray, c: NDArray, out: NDArray) -> None:
+    """One step of every actuator of one member: ``a`` the values, ``c`` the commands,
+    ``spec`` its :func:`spec_rows` (7, 4); into ``out``. Compiled."""
+    for j in range(spec.shape[0]):
+        out[j] = follow1(spec[j, 0], spec[j, 1], spec[j, 2], spec[j, 3], a[j], c[j])

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG
-from yachtsim.sim.kinematics import wrap_pi
+from yachtsim.forces.jit import njit
 
 V_MIN_MS = 0.3
 """Speed through the water below which the rudder loses its effect (m/s)."""
@@ -118,74 +118,91 @@ class Autopilot:
 
     def command(self, dt: float, psi: NDArray, r: NDArray, twd: NDArray, u: NDArray
                 ) -> NDArray:
-        """Rudder command (rad); ``u`` the signed speed through the water (m/s)."""
-        if self.n == 1:
-            return self._command1(dt, float(psi[0]), float(r[0]), float(twd[0]), float(u[0]))
-        # trapezoidal reference: accelerate at a_max up to the turn rate, brake to stop on target
-        a_max = self.g.turn_accel_deg_s2 * DEG
-        d = self.target - self.ref
-        want = np.sign(d) * np.minimum(np.sqrt(2.0 * a_max * np.abs(d)), self.turn_rate)
-        rate = self.ref_rate + np.clip(want - self.ref_rate, -a_max * dt, a_max * dt)
-        step = rate * dt
-        arrive = np.abs(step) >= np.abs(d)
-        self.ref = np.where(arrive, self.target, self.ref + step)
-        self.ref_rate = np.where(arrive, 0.0, rate)
-        ref_rate = self.ref_rate
-        # hand-over of the steady helm when the TWA changes sign in a tack / gybe
-        twa = wrap_pi(twd - psi)
-        cross = (self.handover != 0.0) & (np.where(twa >= 0.0, 1.0, -1.0) != self.handover)
-        self.bias = np.where(cross, -self.bias, self.bias)
-        self.handover = np.where(cross, 0.0, self.handover)
-        # heading reference; TWA = TWD - psi, so psi_ref = TWD - TWA_ref and r_ref = -TWA_ref'
-        psi_ref = np.where(self.mode == 0, twd - self.ref, self.ref)
-        r_ref = np.where(self.mode == 0, -ref_rate, ref_rate)
-        e = wrap_pi(psi_ref - psi)
-        g = self.g
-        k = self.gain_factor(u)
-        s = rudder_sign(u)
-        raw = s * k * (g.kp * e + g.kd * (r_ref - r) + self.bias)
-        sat = np.abs(raw) >= g.max_rudder_rad
-        grow = (~sat | (np.sign(e * s) != np.sign(raw))) & self.enabled & (np.abs(s) >= 1.0)
-        self.bias = np.clip(np.where(grow, self.bias + g.ki * e * dt, self.bias),
-                            -g.max_rudder_rad, g.max_rudder_rad)
-        return np.clip(raw, -g.max_rudder_rad, g.max_rudder_rad)
+        """Rudder command (rad); ``u`` the signed speed through the water (m/s):
+        :func:`autopilot1` for every member (its state is updated)."""
+        row = self.pack()
+        out = np.empty(self.n)
+        _command_batch(row, self.params(), float(dt), np.asarray(psi, float),
+                       np.asarray(r, float), np.asarray(twd, float), np.asarray(u, float), out)
+        self.unpack(row)
+        return out
 
-    def _command1(self, dt: float, psi: float, r: float, twd: float, u: float) -> NDArray:
-        """The same law in Python floats for one boat (tested equal to the batched one)."""
+    def params(self) -> NDArray:
+        """The law's constants for :func:`autopilot1` (:data:`AP_PARAMS`)."""
         g = self.g
-        a_max = g.turn_accel_deg_s2 * DEG
-        tgt, ref, rr = float(self.target[0]), float(self.ref[0]), float(self.ref_rate[0])
-        tr = float(self.turn_rate[0])
-        d = tgt - ref
-        want = math.copysign(min(math.sqrt(2.0 * a_max * abs(d)), tr), d) if d else 0.0
-        rate = rr + min(max(want - rr, -a_max * dt), a_max * dt)
-        step = rate * dt
-        if abs(step) >= abs(d):
-            ref, rate = tgt, 0.0
-        else:
-            ref = ref + step
-        self.ref = np.array([ref])
-        self.ref_rate = np.array([rate])
-        bias = float(self.bias[0])
-        ho = float(self.handover[0])
-        if ho != 0.0:
-            twa = math.pi - (math.pi - (twd - psi)) % (2.0 * math.pi)
-            if (1.0 if twa >= 0.0 else -1.0) != ho:
-                bias = -bias
-                self.handover = np.array([0.0])
-        twa_mode = int(self.mode[0]) == 0
-        psi_ref = twd - ref if twa_mode else ref
-        r_ref = -rate if twa_mode else rate
-        e = math.pi - (math.pi - (psi_ref - psi)) % (2.0 * math.pi)
-        k = min(max((g.u_ref_ms / max(abs(u), V_MIN_MS)) ** 2, 0.5), 3.0)
-        s = min(max(u / V_MIN_MS, -1.0), 1.0)
-        raw = s * k * (g.kp * e + g.kd * (r_ref - r) + bias)
-        sat = abs(raw) >= g.max_rudder_rad
-        es = e * s
-        sge = (es > 0) - (es < 0)
-        sgr = (raw > 0) - (raw < 0)
-        if (not sat or sge != sgr) and bool(self.enabled[0]) and abs(s) >= 1.0:
-            bias += g.ki * e * dt
-        lim = g.max_rudder_rad
-        self.bias = np.array([min(max(bias, -lim), lim)])
-        return np.array([min(max(raw, -lim), lim)])
+        return np.array([g.turn_accel_deg_s2 * DEG, g.u_ref_ms, g.max_rudder_rad])
+
+    def pack(self) -> NDArray:
+        """The per-member state as rows (n, :data:`AP_COLS`)."""
+        g = self.g
+        out = np.empty((self.n, len(AP_COLS)))
+        for j, v in enumerate((self.mode, self.target, self.ref, self.ref_rate, self.bias,
+                               self.handover, self.enabled, self.turn_rate, g.kp, g.ki, g.kd)):
+            out[:, j] = v
+        return out
+
+    def unpack(self, row: NDArray) -> None:
+        """Back from :meth:`pack` rows (the gains are constants)."""
+        self.mode = row[:, 0].astype(int)
+        self.target = row[:, 1].copy()
+        self.ref = row[:, 2].copy()
+        self.ref_rate = row[:, 3].copy()
+        self.bias = row[:, 4].copy()
+        self.handover = row[:, 5].copy()
+        self.enabled = row[:, 6] > 0.5
+
+
+AP_COLS = ("mode", "target", "ref", "ref_rate", "bias", "handover", "enabled", "turn_rate",
+           "kp", "ki", "kd")
+AP_PARAMS = ("turn_accel_rad_s2", "u_ref_ms", "max_rudder_rad")
+
+
+@njit
+def autopilot1(st: NDArray, prm: NDArray, dt: float, psi: float, r: float, twd: float,
+               u: float) -> float:
+    """One step of the law (module docstring) for one member: updates its state row ``st``
+    (:data:`AP_COLS`) and returns the rudder command (rad); ``u`` the signed speed through
+    the water. Compiled (``forces.jit``): the simulator's step calls it."""
+    a_max, u_ref, lim = prm[0], prm[1], prm[2]
+    # trapezoidal reference: accelerate at a_max up to the turn rate, brake to stop on target
+    tgt, ref, rr, tr = st[1], st[2], st[3], st[7]
+    d = tgt - ref
+    want = math.copysign(min(math.sqrt(2.0 * a_max * abs(d)), tr), d) if d != 0.0 else 0.0
+    rate = rr + min(max(want - rr, -a_max * dt), a_max * dt)
+    step = rate * dt
+    if abs(step) >= abs(d):
+        ref, rate = tgt, 0.0
+    else:
+        ref = ref + step
+    st[2] = ref
+    st[3] = rate
+    # hand-over of the steady helm when the TWA changes sign in a tack / gybe
+    bias = st[4]
+    ho = st[5]
+    if ho != 0.0:
+        twa = math.pi - (math.pi - (twd - psi)) % (2.0 * math.pi)
+        if (1.0 if twa >= 0.0 else -1.0) != ho:
+            bias = -bias
+            st[5] = 0.0
+    # heading reference; TWA = TWD - psi, so psi_ref = TWD - TWA_ref and r_ref = -TWA_ref'
+    twa_mode = st[0] == 0.0
+    psi_ref = twd - ref if twa_mode else ref
+    r_ref = -rate if twa_mode else rate
+    e = math.pi - (math.pi - (psi_ref - psi)) % (2.0 * math.pi)
+    k = min(max((u_ref / max(abs(u), V_MIN_MS)) ** 2, 0.5), 3.0)
+    s = min(max(u / V_MIN_MS, -1.0), 1.0)
+    raw = s * k * (st[8] * e + st[10] * (r_ref - r) + bias)
+    sat = abs(raw) >= lim
+    es = e * s
+    sge = (es > 0) - (es < 0)
+    sgr = (raw > 0) - (raw < 0)
+    if (not sat or sge != sgr) and st[6] > 0.5 and abs(s) >= 1.0:
+        bias += st[9] * e * dt
+    st[4] = min(max(bias, -lim), lim)
+    return min(max(raw, -lim), lim)
+
+
+@njit
+def _command_batch(row, prm, dt, psi, r, twd, u, out):
+    for i in range(row.shape[0]):
+        out[i] = autopilot1(row[i], prm, dt, psi[i], r[i], twd[i], u[i])

@@ -25,12 +25,12 @@ Without a VPP the defaults are full power: FLAT 1, REEF 1, crew fully to windwar
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG
+from yachtsim.forces.jit import njit
 
 CREW_IN_AWA_RAD = 10.0 * DEG
 """Below this apparent wind angle (head to wind in a tack) the crew comes in to the centreline."""
@@ -81,29 +81,34 @@ class TrimTable:
            ) -> tuple[NDArray, NDArray, NDArray]:
         """(flat, reef, crew windward fraction) at the apparent wind angle ``awa`` (rad) and
         the true wind speed at the boat ``tws_ms`` (default: the TWS the table was built for,
-        else the first row)."""
+        else the first row): :func:`trim1` for every element."""
         awa = np.asarray(awa, float)
         if tws_ms is None:
             tws_ms = self.tws_ref_ms
-        if len(self.rows) == 1 or tws_ms is None:
-            return self.rows[0].at(awa)
-        if awa.size == 1:  # one boat: two rows, no masks (the per-step path)
-            t = float(np.asarray(tws_ms, float).reshape(-1)[0])
-            k = min(max(bisect_right(self.tws_list, t) - 1, 0), len(self.rows) - 2)
-            t0, t1 = self.tws_list[k], self.tws_list[k + 1]
-            w = min(max((t - t0) / (t1 - t0), 0.0), 1.0)
-            lo, hi = self.rows[k].at(awa), self.rows[k + 1].at(awa)
-            return tuple(a + (b - a) * w for a, b in zip(lo, hi, strict=True))  # type: ignore
+        if tws_ms is None:
+            tws_ms = float(self.tws_ms[0])
         tws = np.broadcast_to(np.asarray(tws_ms, float), awa.shape)
-        k = np.clip(np.searchsorted(self.tws_ms, tws) - 1, 0, len(self.rows) - 2)
-        w = np.clip((tws - self.tws_ms[k]) / (self.tws_ms[k + 1] - self.tws_ms[k]), 0.0, 1.0)
-        out = [np.zeros_like(awa) for _ in range(3)]
-        for i in np.unique(k):
-            m = k == i
-            lo, hi = self.rows[i].at(awa[m]), self.rows[i + 1].at(awa[m])
-            for j in range(3):
-                out[j][m] = lo[j] + (hi[j] - lo[j]) * w[m]
-        return out[0], out[1], out[2]
+        out = np.empty((awa.size, 3))
+        tw, off, pts = self.arrays
+        _trim_batch(tw, off, pts, np.ascontiguousarray(awa.reshape(-1)),
+                    np.ascontiguousarray(tws.reshape(-1)), out)
+        return tuple(out[:, j].reshape(awa.shape) for j in range(3))  # type: ignore
+
+    @property
+    def arrays(self) -> tuple[NDArray, NDArray, NDArray]:
+        """(row TWS (R,), row offsets (R + 1,), points (P, 4): |AWA|, flat, reef, crew) for
+        :func:`trim1`, built once."""
+        cached = self.__dict__.get("_arrays")
+        if cached is None:
+            off = np.zeros(len(self.rows) + 1, dtype=np.int64)
+            pts = []
+            for i, r in enumerate(self.rows):
+                pts.append(np.column_stack([r.awa_rad, r.flat, r.reef, r.crew]))
+                off[i + 1] = off[i] + len(r.awa_rad)
+            cached = (np.ascontiguousarray(self.tws_ms, dtype=float), off,
+                      np.ascontiguousarray(np.concatenate(pts), dtype=float))
+            object.__setattr__(self, "_arrays", cached)
+        return cached
 
     @property
     def tws_list(self) -> list[float]:
@@ -122,6 +127,41 @@ class TrimTable:
         rows[i] = rows[i].with_point(awa_rad, flat, reef, crew)
         return TrimTable(tws_ms=self.tws_ms, rows=tuple(rows), source=self.source + "+initial",
                          notes=self.notes, tws_ref_ms=tws_ms)
+
+
+@njit
+def _row1(pts: NDArray, lo: int, hi: int, a: float) -> tuple[float, float, float]:
+    """One row at |AWA| ``a``: linear between its points, the end points held (np.interp);
+    the crew comes in below :data:`CREW_IN_AWA_RAD`."""
+    x = pts[lo:hi, 0]
+    out = np.empty(3)
+    for j in range(3):
+        out[j] = np.interp(a, x, pts[lo:hi, j + 1])
+    return out[0], out[1], out[2] * min(a / CREW_IN_AWA_RAD, 1.0)
+
+
+@njit
+def trim1(tws_rows: NDArray, off: NDArray, pts: NDArray, awa: float, tws: float
+          ) -> tuple[float, float, float]:
+    """(flat, reef, crew) of a :class:`TrimTable` (its :attr:`TrimTable.arrays`) at one
+    apparent wind angle and true wind speed: the two rows around the TWS, linear between them
+    (the end rows held outside). Compiled (``forces.jit``): the simulator's step calls it."""
+    a = abs(awa)
+    nr = tws_rows.shape[0]
+    if nr == 1:
+        return _row1(pts, off[0], off[1], a)
+    k = np.searchsorted(tws_rows, tws) - 1
+    k = min(max(k, 0), nr - 2)
+    w = min(max((tws - tws_rows[k]) / (tws_rows[k + 1] - tws_rows[k]), 0.0), 1.0)
+    f0, r0, c0 = _row1(pts, off[k], off[k + 1], a)
+    f1, r1, c1 = _row1(pts, off[k + 1], off[k + 2], a)
+    return f0 + (f1 - f0) * w, r0 + (r1 - r0) * w, c0 + (c1 - c0) * w
+
+
+@njit
+def _trim_batch(tw, off, pts, awa, tws, out):
+    for i in range(awa.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = trim1(tw, off, pts, awa[i], tws[i])
 
 
 def default_table() -> TrimTable:

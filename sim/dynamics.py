@@ -116,7 +116,8 @@ W_HYDRO_F, W_HYDRO_M, W_HYDRO_PARTS = 30, 33, 36  # body1's F, M, parts (8)
 W_RESTORING, W_DAMPING = 44, 50
 W_AERO_F, W_AERO_M = 56, 59  # aero after the sheets (flogging included)
 W_TAU = 62  # the generalised force without inertia terms
-N_WORK = 68
+W_SCRATCH = 68  # 12 floats of scratch for the right-hand side
+N_WORK = 80
 
 
 class DynKernel(NamedTuple):
@@ -334,11 +335,10 @@ def coriolis1(m_a: NDArray, body: NDArray, munk: bool, u: float, v: float, w: fl
     docstring): ``(m omega x v + omega x p1, omega x I omega + omega x p2 [+ v_r x p1])``
     with ``(p1, p2) = M_A nu_r``, written out (no 12 x 12 quadratic form). Compiled."""
     mass, ix, iy, iz = body[0], body[1], body[2], body[3]
-    pa = np.zeros(6)
-    for i in range(6):
-        pa[i] = (m_a[i, 0] * ur + m_a[i, 1] * vr + m_a[i, 2] * wr + m_a[i, 3] * p
-                 + m_a[i, 4] * q + m_a[i, 5] * r)
-    pa0, pa1, pa2, pa3, pa4, pa5 = pa[0], pa[1], pa[2], pa[3], pa[4], pa[5]
+    for i in range(6):  # (p1, p2) = M_A nu_r, into out first
+        out[i] = (m_a[i, 0] * ur + m_a[i, 1] * vr + m_a[i, 2] * wr + m_a[i, 3] * p
+                  + m_a[i, 4] * q + m_a[i, 5] * r)
+    pa0, pa1, pa2, pa3, pa4, pa5 = out[0], out[1], out[2], out[3], out[4], out[5]
     out[0] = mass * (q * w - r * v) + (q * pa2 - r * pa1)
     out[1] = mass * (r * u - p * w) + (r * pa0 - p * pa2)
     out[2] = mass * (p * v - q * u) + (p * pa1 - q * pa0)
@@ -424,11 +424,11 @@ def rhs1(K: DynKernel, x: NDArray, a: NDArray, tws: float, twd: float, cur: NDAr
         wk[W_TAU + 3 + i] = wk[W_AERO_M + i] + wk[W_HYDRO_M + i]
     for i in range(6):
         wk[W_TAU + i] += wk[W_RESTORING + i] + wk[W_DAMPING + i]
-    rhs = np.empty(6)
+    rhs = wk[W_SCRATCH:W_SCRATCH + 6]
     for i in range(6):
         rhs[i] = wk[W_TAU + i]
     if o[4] > 0.0:
-        cor = np.empty(6)
+        cor = wk[W_SCRATCH + 6:W_SCRATCH + 12]
         coriolis1(K.m_a, K.body, o[5] > 0.0, u, v, w, p, q, r, ur, vr, wr, cor)
         # the current's frame rotation: M_A nu_c_dot with nu_c_dot = (-omega x v_c, 0)
         ncx = -(q * vcz - r * vcy)

@@ -66,13 +66,14 @@ def rk4_member(K: DynKernel, x: NDArray, dt: float, a0: NDArray, a1: NDArray, wi
     (linear between; the sail set of the end), ``wind`` (3, 2) the (TWS, TWD) at t, t + dt/2,
     t + dt; ``wk`` receives the first stage's forces (the state at t: what the log records).
     Compiled."""
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    xs = np.empty(12)
-    am = np.empty(8)
-    scratch = np.empty(N_WORK)
+    buf = np.empty(68 + N_WORK)  # one allocation: the stages, the stage state, actuators
+    k1 = buf[0:12]
+    k2 = buf[12:24]
+    k3 = buf[24:36]
+    k4 = buf[36:48]
+    xs = buf[48:60]
+    am = buf[60:68]
+    scratch = buf[68:]
     for j in range(7):
         am[j] = a0[j] + (a1[j] - a0[j]) * 0.5
     am[7] = a1[7]

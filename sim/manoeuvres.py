@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG
+from yachtsim.forces.jit import njit
 
 EVENT_FIELDS: dict[str, set[str]] = {
     "tack": {"twa_deg", "turn_rate_deg_s"},
@@ -174,22 +175,29 @@ def apply_events(events: list[Event], t: float, cs: ControlState, ap, twa: NDArr
         del side
 
 
-def zigzag_rudder(cs: ControlState, twa: NDArray, ap) -> NDArray:
-    """Paper test 5 (bang-bang on TWA): the steady helm +- ``rudder_deg``; returns the rudder
-    command for every member."""
-    side = np.where(twa >= 0, 1.0, -1.0)
-    a = np.abs(twa)
-    z = cs.zz
-    active = cs.mode == ZIGZAG
-    to_bear = active & (cs.zz_sign > 0) & (a <= z["low"])
-    to_luff = active & (cs.zz_sign < 0) & (a >= z["high"])
-    cs.zz_sign = np.where(to_bear, -1.0, np.where(to_luff, 1.0, cs.zz_sign))
-    cs.zz_count = cs.zz_count + to_bear.astype(int) + to_luff.astype(int)
-    done = active & (cs.zz_count >= 2 * z["cycles"])
-    if done.any():
-        mean = side * 0.5 * (z["low"] + z["high"])
-        ap.ref = np.where(done, twa, ap.ref)
-        ap.set_target(done, mean, mode=0)
-        ap.bias = np.where(done, cs.zz_center, ap.bias)  # the steady helm (near V_ref)
-        cs.mode = np.where(done, AP, cs.mode)
-    return cs.zz_center + cs.zz_sign * side * z["rudder"]
+ZZ_COLS = ("rudder_rad", "twa_low_rad", "twa_high_rad", "cycles")
+
+
+@njit
+def zigzag1(zz: NDArray, cs: NDArray, ap: NDArray, twa: float) -> float:
+    """Paper test 5 (bang-bang on TWA) for one member: the steady helm +- ``rudder_deg``,
+    swapping side when |TWA| passes ``twa_low_deg`` / ``twa_high_deg``; after ``cycles``
+    the autopilot takes over at the mean TWA with the steady helm. ``zz`` (:data:`ZZ_COLS`),
+    ``cs`` the member's control row (``sim.simulation.CS_COLS``: mode 0, zz_sign 3,
+    zz_center 4, zz_count 5), ``ap`` its autopilot row (``sim.autopilot.AP_COLS``). Returns the
+    rudder command. Compiled."""
+    side = 1.0 if twa >= 0 else -1.0
+    a = abs(twa)
+    if cs[3] > 0 and a <= zz[1]:
+        cs[3] = -1.0
+        cs[5] += 1.0
+    elif cs[3] < 0 and a >= zz[2]:
+        cs[3] = 1.0
+        cs[5] += 1.0
+    if cs[5] >= 2 * zz[3]:
+        ap[2] = twa  # the reference starts at the present TWA
+        ap[1] = side * 0.5 * (zz[1] + zz[2])
+        ap[0] = 0.0
+        ap[4] = cs[4]  # the steady helm (near V_ref)
+        cs[0] = AP
+    return cs[4] + cs[3] * side * zz[0]

@@ -47,11 +47,16 @@ def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=No
     # the log follows [outputs] rate_hz; the summary and gates come from the simulation's own
     # recorder (at least 10 Hz), whatever the log rate
     every = log_every(float(setup.scenario.section("outputs").get("rate_hz", 10.0)), sim.dt_s)
-    for i in range(steps):
+    i = 0
+    while i < steps:
         if on_sample is not None and i % every == 0:
             on_sample(sim)
+        # paced: one step at a time; else up to the next log sample and the next 50th step
+        # (the divergence check and the progress) in one compiled call
+        m = 1 if pacer is not None else min(steps - i, 50 - i % 50,
+                                            every - i % every if on_sample is not None else 50)
         try:
-            sim.step()
+            sim.advance(m)
             ok = bool(np.isfinite(sim.state.nu).all())
         except (OverflowError, FloatingPointError, ValueError):
             ok = False
@@ -63,6 +68,7 @@ def execute(setup: ScenarioSetup, *, realtime: float | None = None, on_sample=No
             pacer.wait(i + 1)
         if progress is not None and i % 50 == 0:
             progress(i, steps)
+        i += m
     sim.record(False)
     sim.recorder.rows.append(sim.observe_arrays())
     if on_sample is not None:

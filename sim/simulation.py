@@ -12,22 +12,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from yachtsim.forces.constants import DEG, KNOT
+from yachtsim.forces.jit import njit, prange
 from yachtsim.forces.wind import relative_air_components, relative_air_xy1, rotation_body_to_ned
 from yachtsim.sim import actuators as act_mod
-from yachtsim.sim.autopilot import Autopilot, AutopilotGains
-from yachtsim.sim.autotrim import TrimTable, default_table
-from yachtsim.sim.dynamics import Dynamics, Env, act_rows, current_rows
-from yachtsim.sim.integrator import step_members
+from yachtsim.sim.actuators import advance1, spec_rows
+from yachtsim.sim.autopilot import Autopilot, AutopilotGains, autopilot1
+from yachtsim.sim.autotrim import TrimTable, default_table, trim1
+from yachtsim.sim.dynamics import ACT_ORDER, N_WORK, Dynamics, Env, act_rows, current_rows, unpack
+from yachtsim.sim.integrator import PARALLEL_MIN_MEMBERS, rk4_member
 from yachtsim.sim.kinematics import wrap_pi
 from yachtsim.sim.manoeuvres import (
     AP,
     FIXED,
-    TABLE,
-    ZIGZAG,
     Event,
     apply_events,
     new_control_state,
-    zigzag_rudder,
+    zigzag1,
 )
 from yachtsim.sim.state import BoatState
 
@@ -50,18 +50,18 @@ CROSSING_S = (2.0, 6.0)
 """Shortest and longest time (s) the sails take to cross from one side to the other."""
 
 
-def crossing_side(side: NDArray, awa: NDArray, aws: NDArray, dt: float, boom_m: float
-                  ) -> NDArray:
+@njit
+def crossing_side1(side: float, awa: float, aws: float, dt: float, boom_m: float) -> float:
     """The sails' side after ``dt``: +1 set for starboard tack (wind from starboard, sails to
     port), -1 for port tack, in between while they cross. When the apparent wind changes
     side (a tack through head to wind, a gybe through dead downwind) the sails follow it
     across in ``clip(4 E / AWS, 2 s, 6 s)`` (the wind blows the boom's length E across; the
     crew helps them over in light air): slower in a gybe's weak apparent wind than in a
-    tack."""
-    target = np.where(awa >= 0.0, 1.0, -1.0)
-    t_cross = np.clip(4.0 * boom_m / np.maximum(aws, 1e-3), *CROSSING_S)
+    tack. Compiled."""
+    target = 1.0 if awa >= 0.0 else -1.0
+    t_cross = min(max(4.0 * boom_m / max(aws, 1e-3), CROSSING_S[0]), CROSSING_S[1])
     step = 2.0 * dt / t_cross
-    return side + np.clip(target - side, -step, step)
+    return side + min(max(target - side, -step), step)
 
 
 def drawing(act: dict[str, NDArray]) -> dict[str, NDArray]:
@@ -307,60 +307,6 @@ class Simulation:
         return out
 
     # ------------------------------------------------------------------ stepping
-    def _commands(self, controls: Controls | None) -> dict[str, NDArray]:
-        q = self._quick_obs()
-        self._q = q
-        st = self.state
-        cs = self.cs
-        ap = self.autopilot
-        apply_events(self.events, self.t_s, cs, ap, q["twa"], st.eta[:, 5], self._sail_index)
-        cmd = cs.cmd
-        rud = ap.command(self.dt_s, st.eta[:, 5], st.nu[:, 5], q["twd"], self.speed_ms())
-        mode = cs.mode
-        if np.any(mode != AP):
-            if cs.table is not None:
-                tt = self.t_s - cs.table_t0
-                tab = np.interp(tt, cs.table[:, 0], cs.table[:, 1])
-                rud = np.where(mode == TABLE, tab, rud)
-            rud = np.where(mode == FIXED, cs.rudder_fixed, rud)
-            if np.any(mode == ZIGZAG):
-                rud = np.where(mode == ZIGZAG, zigzag_rudder(cs, q["twa"], ap), rud)
-        cmd["rudder"] = rud
-        pending = np.isfinite(cs.release_awa)
-        if pending.any():
-            rel = pending & (np.abs(q["awa"]) < cs.release_awa)
-            cmd["sheet"] = np.where(rel, 0.0, cmd["sheet"])
-            cs.release_awa = np.where(rel, np.nan, cs.release_awa)
-        side = np.where(q["awa"] >= 0, 1.0, -1.0)
-        if self.trim_table is not None and cs.auto_trim.any():
-            f, r, c = self.trim_table.at(q["awa"], q["tws"])
-            au = cs.auto_trim
-            flat = np.where(au, f, cmd["flat_w"])
-            reef = np.where(au, r, cmd["reef_w"])
-            crew_w = np.where(au, c, cmd["crew_w"])
-        else:
-            flat, reef, crew_w = cmd["flat_w"], cmd["reef_w"], cmd["crew_w"]
-        # the crew hikes only against a heeling moment: with the sheets eased the sails stop
-        # heeling the boat and the crew comes inboard with them; without sails it sits in
-        crew_w = crew_w * np.clip(cmd["sheet"], 0.0, 1.0) * (cmd["sail_set"] >= 0)
-        out = {"rudder": cmd["rudder"], "tab": cmd["tab"], "flat": flat, "reef": reef,
-               "crew": crew_w * side, "sheet": cmd["sheet"], "cant": cmd["cant_w"] * side,
-               "sail_set": cmd["sail_set"]}
-        if controls is not None:
-            n = self.n
-            for fld, key in (("rudder_rad", "rudder"), ("tab_rad", "tab"), ("flat", "flat"),
-                             ("reef", "reef"), ("sheet", "sheet")):
-                val = getattr(controls, fld)
-                if val is not None:
-                    out[key] = np.broadcast_to(np.asarray(val, dtype=float), (n,)).copy()
-            if controls.crew is not None:
-                out["crew"] = np.broadcast_to(np.asarray(controls.crew, float), (n,)) * side
-            if controls.cant_rad is not None:  # to windward, like the crew
-                out["cant"] = np.broadcast_to(np.asarray(controls.cant_rad, float), (n,)) * side
-            if controls.sail_set is not None:
-                out["sail_set"] = np.broadcast_to(np.asarray(controls.sail_set, int), (n,))
-        return out
-
     def trigger(self, type: str, **params: Any) -> None:
         """Fire a manoeuvre-programme event now, for a live helm: any type of
         ``sim.manoeuvres.EVENT_FIELDS`` with its parameters (``trigger("tack")``,
@@ -391,21 +337,131 @@ class Simulation:
 
     def step(self, controls: Controls | None = None) -> BoatState:
         """Advance one step of ``dt_s``; returns the new state."""
+        self._steps(1, controls)
+        return self.state
+
+    def _steps(self, n_steps: int, controls: Controls | None = None) -> None:
+        """``n_steps`` steps in one call of the compiled step (:func:`_steps1`): the recorder
+        and the manoeuvre events act at the first step only (:meth:`_chunk` makes sure
+        nothing else is due inside)."""
         if self.k % self.recorder.every == 0 and self.recorder.every > 0 and self._recording:
             self.recorder.rows.append(self.observe_arrays())
-        cmd = self._commands(controls)
+        n = self.n
         st = self.state
-        act0 = st.act
-        act1 = act_mod.advance(self.specs, act0, cmd, self.dt_s)
-        act1["side"] = crossing_side(act0["side"], self._q["awa"], self._q["aws"], self.dt_s,
-                                     self._boom_m)
-        x = np.concatenate([st.eta, st.nu], axis=1)
-        x1, _ = step_members(self.dyn.kernel, x, self.dt_s, act_rows(drawing(act0), self.n),
-                             act_rows(drawing(act1), self.n), self._wind3(), self._cur)
-        x1[:, 5] = np.mod(x1[:, 5], 2 * np.pi)
-        self.state = BoatState(x1[:, 0:6], x1[:, 6:12], act1)
-        self.k += 1
-        return self.state
+        cs, ap = self.cs, self.autopilot
+        if self.events:
+            q = self._quick_obs()
+            apply_events(self.events, self.t_s, cs, ap, q["twa"], st.eta[:, 5],
+                         self._sail_index)
+        x = np.empty((n, 12))
+        x[:, 0:6] = st.eta
+        x[:, 6:12] = st.nu
+        a = np.empty((n, 9))
+        a[:, 0:8] = act_rows(st.act, n)
+        a[:, 8] = st.act["side"]
+        apr = ap.pack()
+        csr = self._cs_rows()
+        ovr = self._overrides(controls)
+        tab = cs.table if cs.table is not None else np.zeros((1, 2))
+        tt = self.trim_table
+        tw, off, pts = tt.arrays if tt is not None else (np.zeros(1), np.zeros(2, np.int64),
+                                                          np.zeros((1, 4)))
+        prm = self._prm(tt is not None)
+        wk = np.empty((n, N_WORK))
+        buf, ix = self.dyn.kernel
+        f = _steps_parallel if n >= PARALLEL_MIN_MEMBERS else _steps_serial
+        f(buf, ix, prm, ap.params(), apr, csr, np.ascontiguousarray(tab, dtype=float), tw, off,
+          pts, x, a, self._wind_steps(n_steps), self._cur, ovr, self._spec, self.k, n_steps,
+          wk)
+        ap.unpack(apr)
+        self._cs_set(csr)
+        act = {key: a[:, j].copy() for j, key in enumerate(ACT_ORDER)}
+        act["sail_set"] = a[:, 7].astype(int)
+        act["side"] = a[:, 8].copy()
+        self.state = BoatState(x[:, 0:6], x[:, 6:12], act)
+        self.k += n_steps
+
+    def _prm(self, has_trim: bool) -> NDArray:
+        z = self.cs.zz
+        ce = self._ce_body()
+        return np.array([self.dt_s, self._boom_m, ce[0], ce[1], ce[2], z["rudder"], z["low"],
+                         z["high"], z["cycles"], float(has_trim),
+                         float(self.cs.table is not None), self.t0, 0.0])
+
+    @property
+    def _spec(self) -> NDArray:
+        key = (id(self.specs), self.dt_s, self.n)
+        memo = self.__dict__.get("_spec_memo")
+        if memo is None or memo[0] != key:
+            memo = (key, spec_rows(self.specs, self.dt_s, self.n))
+            self.__dict__["_spec_memo"] = memo
+        return memo[1]
+
+    def _cs_rows(self) -> NDArray:
+        cs = self.cs
+        c = cs.cmd
+        out = np.empty((self.n, len(CS_COLS)))
+        for j, v in enumerate((cs.mode, cs.rudder_fixed, cs.table_t0, cs.zz_sign, cs.zz_center,
+                               cs.zz_count, cs.release_awa, cs.auto_trim, c["rudder"],
+                               c["tab"], c["sheet"], c["sail_set"], c["flat_w"], c["reef_w"],
+                               c["crew_w"], c["cant_w"])):
+            out[:, j] = v
+        return out
+
+    def _cs_set(self, r: NDArray) -> None:
+        cs = self.cs
+        cs.mode = r[:, 0].astype(int)
+        cs.zz_sign = r[:, 3].copy()
+        cs.zz_count = r[:, 5].astype(int)
+        cs.release_awa = r[:, 6].copy()
+        c = cs.cmd
+        c["rudder"] = r[:, 8].copy()
+        c["sheet"] = r[:, 10].copy()
+
+    def _overrides(self, controls: Controls | None) -> NDArray:
+        """(n, 8) live controls in the actuator order (NaN: none; crew and cant to windward,
+        turned by the sails' side in the kernel)."""
+        out = np.full((self.n, 8), np.nan)
+        if controls is None:
+            return out
+        for fld, j in (("rudder_rad", 0), ("tab_rad", 1), ("flat", 2), ("reef", 3),
+                       ("crew", 4), ("sheet", 5), ("cant_rad", 6), ("sail_set", 7)):
+            val = getattr(controls, fld)
+            if val is not None:
+                out[:, j] = np.broadcast_to(np.asarray(val, dtype=float), (self.n,))
+        return out
+
+    def _wind_steps(self, n_steps: int) -> NDArray:
+        """(3 n_steps, n, 2): (TWS, TWD) of every member at each step's t, t + dt/2, t + dt."""
+        out = np.empty((3 * n_steps, self.n, 2))
+        dt = self.dt_s
+        for s_ in range(n_steps):
+            t = self.t0 + (self.k + s_) * dt
+            for i, ti in enumerate((t, t + 0.5 * dt, t + dt)):
+                tws, twd = self.env.wind_at(ti)
+                out[3 * s_ + i, :, 0] = tws
+                out[3 * s_ + i, :, 1] = twd
+        return out
+
+    def _chunk(self, most: int) -> int:
+        """How many steps from here can run in one compiled call: up to the next recorded
+        sample and the next manoeuvre event (both act at a call's first step)."""
+        L = min(most, CHUNK_MAX)
+        if self._recording and self.recorder.every > 0:
+            e = self.recorder.every
+            L = min(L, e - self.k % e)
+        tmin = math.inf
+        for ev in self.events:
+            t_s = np.asarray(ev.t_s, dtype=float)
+            left = t_s if ev.fired is None else t_s[~ev.fired]
+            if left.size:
+                tmin = min(tmin, float(left.min()))
+        if math.isfinite(tmin):
+            s_ = 1
+            while s_ < L and self.t0 + (self.k + s_) * self.dt_s + 1e-9 < tmin:
+                s_ += 1
+            L = min(L, s_)
+        return max(L, 1)
 
     _recording = False
 
@@ -421,7 +477,12 @@ class Simulation:
 
     @property
     def _cur(self) -> NDArray:
-        return current_rows(self.env, self.n)
+        c = self.env.current_ned_ms
+        memo = self.__dict__.get("_cur_memo")
+        if memo is None or memo[0] is not c or memo[1].shape[0] != self.n:
+            memo = (c, current_rows(self.env, self.n))  # re-made when the array is replaced
+            self.__dict__["_cur_memo"] = memo
+        return memo[1]
 
     @property
     def autopilot_engaged(self) -> NDArray:
@@ -433,9 +494,137 @@ class Simulation:
         self._recording = on
 
     def run(self, duration_s: float, callback=None) -> BoatState:
+        """Step for ``duration_s``; ``callback(sim)`` after every step (else the steps run in
+        compiled chunks, :meth:`advance`)."""
         n = int(round(duration_s / self.dt_s))
+        if callback is None:
+            return self.advance(n)
         for _ in range(n):
             self.step()
-            if callback is not None:
-                callback(self)
+            callback(self)
         return self.state
+
+    def advance(self, n_steps: int) -> BoatState:
+        """``n_steps`` steps without live controls: the same as as many :meth:`step` calls,
+        run in compiled chunks between the recorded samples and the manoeuvre events."""
+        done = 0
+        while done < n_steps:
+            m = self._chunk(n_steps - done)
+            self._steps(m)
+            done += m
+        return self.state
+
+
+# ---------------------------------------------------------------------- the compiled step
+CHUNK_MAX = 500
+"""At most this many steps in one compiled call (the wind of every stage is computed first)."""
+CS_COLS = ("mode", "rudder_fixed", "table_t0", "zz_sign", "zz_center", "zz_count",
+           "release_awa", "auto_trim", "rudder", "tab", "sheet", "sail_set", "flat_w",
+           "reef_w", "crew_w", "cant_w")
+"""Columns of the per-member control rows of :func:`steps_kernel` (``ControlState`` and its
+commands)."""
+PRM_COLS = ("dt", "boom_m", "ce_x", "ce_y", "ce_z", "zz_rudder", "zz_low", "zz_high",
+            "zz_cycles", "has_trim", "has_table", "t0", "k0")
+
+
+@njit
+def _control1(prm, ap_prm, ap, cs, tab, tw, off, pts, t, x, a, tws, twd, cur, ovr, spec,
+              cmd, a1):
+    """The commands of one member at time ``t`` (Simulation._commands without the events)
+    and its actuators after the step: returns (awa, aws) at the step's start."""
+    dt = prm[0]
+    phi, th, psi = x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    vx, vy = relative_air_xy1(tws, twd, phi, th, psi, u, v, p, q, r, prm[2], prm[3], prm[4],
+                              -x[2])
+    aws, awa = math.hypot(vx, vy), math.atan2(-vy, -vx)
+    twa = math.pi - (math.pi - (twd - psi)) % (2.0 * math.pi)
+    # signed speed through the water
+    cf, sf, ct, stt = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+    ur = ct * u + stt * (sf * v + cf * w)
+    vr = cf * v - sf * w
+    cp, sp = math.cos(psi), math.sin(psi)
+    ur -= cp * cur[0] + sp * cur[1]
+    vr -= -sp * cur[0] + cp * cur[1]
+    spd = (-1.0 if ur < 0.0 else 1.0) * math.hypot(ur, vr)
+    rud = autopilot1(ap, ap_prm, dt, psi, r, twd, spd)
+    mode = int(cs[0])
+    if mode == 2 and prm[10] > 0.0:  # TABLE
+        rud = np.interp(t - cs[2], tab[:, 0], tab[:, 1])
+    elif mode == 1:  # FIXED
+        rud = cs[1]
+    elif mode == 3:  # ZIGZAG (paper test 5)
+        rud = zigzag1(prm[5:9], cs, ap, twa)
+    cs[8] = rud
+    if cs[6] == cs[6] and abs(awa) < cs[6]:  # a pending head-to-wind release
+        cs[10] = 0.0
+        cs[6] = np.nan
+    side = 1.0 if awa >= 0 else -1.0
+    flat, reef, crew_w = cs[12], cs[13], cs[14]
+    if prm[9] > 0.0 and cs[7] > 0.5:
+        flat, reef, crew_w = trim1(tw, off, pts, awa, tws)
+    crew_w = crew_w * min(max(cs[10], 0.0), 1.0) * (1.0 if cs[11] >= 0 else 0.0)
+    cmd[0], cmd[1], cmd[2], cmd[3] = cs[8], cs[9], flat, reef
+    cmd[4], cmd[5], cmd[6], cmd[7] = crew_w * side, cs[10], cs[15] * side, cs[11]
+    # live controls (NaN: none)
+    for j in (0, 1, 2, 3, 5, 7):
+        if ovr[j] == ovr[j]:
+            cmd[j] = ovr[j]
+    for j in (4, 6):
+        if ovr[j] == ovr[j]:
+            cmd[j] = ovr[j] * side
+    advance1(spec, a, cmd, a1)
+    a1[7] = cmd[7]
+    a1[8] = crossing_side1(a[8], awa, aws, dt, prm[1])
+    return awa, aws
+
+
+@njit
+def _steps1(K, prm, ap_prm, ap, cs, tab, tw, off, pts, x, a, wind, cur, ovr, spec, k0,
+            n_steps, wk):
+    dt = prm[0]
+    cmd = np.empty(8)
+    a1 = np.empty(9)
+    a0d = np.empty(8)
+    a1d = np.empty(8)
+    x1 = np.empty(12)
+    for s in range(n_steps):
+        t = prm[11] + (k0 + s) * dt
+        w3 = wind[3 * s:3 * s + 3]
+        _control1(prm, ap_prm, ap, cs, tab, tw, off, pts, t, x, a, w3[0, 0], w3[0, 1], cur,
+                  ovr, spec, cmd, a1)
+        for j in range(8):  # drawing: the sails draw in proportion to abs(side)
+            a0d[j] = a[j]
+            a1d[j] = a1[j]
+        a0d[5] *= abs(a[8])
+        a1d[5] *= abs(a1[8])
+        rk4_member(K, x, dt, a0d, a1d, w3, cur, x1, wk)
+        for j in range(12):
+            x[j] = x1[j]
+        x[5] = x[5] % (2.0 * math.pi)
+        for j in range(9):
+            a[j] = a1[j]
+
+
+@njit
+def _steps_serial(buf, ix, prm, ap_prm, ap, cs, tab, tw, off, pts, x, a, wind, cur, ovr,
+                  spec, k0, n_steps, wk):
+    K = unpack(buf, ix)
+    for i in range(x.shape[0]):
+        _steps1(K, prm, ap_prm, ap[i], cs[i], tab, tw, off, pts, x[i], a[i], wind[:, i],
+                cur[i], ovr[i], spec[i], k0, n_steps, wk[i])
+
+
+@njit
+def _steps_one(buf, ix, prm, ap_prm, ap, cs, tab, tw, off, pts, x, a, wind, cur, ovr, spec,
+               k0, n_steps, wk):
+    _steps1(unpack(buf, ix), prm, ap_prm, ap, cs, tab, tw, off, pts, x, a, wind, cur, ovr,
+            spec, k0, n_steps, wk)
+
+
+@njit(parallel=True)
+def _steps_parallel(buf, ix, prm, ap_prm, ap, cs, tab, tw, off, pts, x, a, wind, cur, ovr,
+                    spec, k0, n_steps, wk):
+    for i in prange(x.shape[0]):
+        _steps_one(buf, ix, prm, ap_prm, ap[i], cs[i], tab, tw, off, pts, x[i], a[i],
+                   wind[:, i], cur[i], ovr[i], spec[i], k0, n_steps, wk[i])

@@ -179,7 +179,7 @@ def test_rhs_mirror_symmetry_full_model():
 def test_compiled_step_equals_rk4_over_rhs():
     """The simulator's compiled RK4 step (actuators linear over the step, the sail set of the
     step's end) is the classical scheme of ``rk4_step`` over the same right-hand side."""
-    from yachtsim.sim.dynamics import act_rows, current_rows
+    from yachtsim.sim.dynamics import W_TAU, act_rows, current_rows
     from yachtsim.sim.integrator import step_members
 
     d = full()
@@ -204,4 +204,4 @@ def test_compiled_step_equals_rk4_over_rhs():
                            current_rows(env, 3))
     assert np.allclose(got, want, rtol=1e-13, atol=1e-13)
     tau, _ = d.tau(0.0, x, a0, env)
-    assert np.allclose(wk[:, 62:68], tau, rtol=1e-13, atol=1e-9)
+    assert np.allclose(wk[:, W_TAU:W_TAU + 6], tau, rtol=1e-13, atol=1e-9)

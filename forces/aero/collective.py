@@ -179,8 +179,11 @@ def set_coefficients1(tabc: np.ndarray, slot: np.ndarray, sets: np.ndarray, glob
         a_jib += a * slot[k, b_, 7]
         a_ref += a
     f_j = (a_jib - min(a_jib, glob[0])) / max(a_jib, 1e-12)
-    shape = power = 1.0
-    if glob[7] > 0.0:
+    shape = power = 1.0  # (the formulas give exactly 1 for a set without a spinnaker)
+    spin = 0.0
+    for b_ in range(ns):
+        spin += slot[k, b_, 8]
+    if glob[7] > 0.0 and spin > 0.0:
         shape, power = shape_power1(sets[k, 12], sets[k, 13], sets[k, 14], sets[k, 15], b,
                                     aws_ms)
     spm = shape * power

@@ -44,7 +44,7 @@ from yachtsim.forces.aero.windage import (
 from yachtsim.forces.constants import RHO_AIR
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.jit import njit
-from yachtsim.forces.wind import apparent_wind_orc, relative_air1
+from yachtsim.forces.wind import air_frame1, apparent_wind_orc, relative_air_at1
 
 _R2D = 180.0 / np.pi
 
@@ -172,10 +172,10 @@ def body1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, windage, k: int,
     :func:`aero_forces_body` over a batch."""
     co = np.empty(N_COEF)
     ftj, rfm, reef_o = reef_factors(sets, k, reef)
+    frame = air_frame1(twd, phi, theta, psi)
     # sails: relative air at the set's reference point
     px, pz = ox - sets[k, 11], oz - sets[k, 10]
-    fx, fy, _fz, _h = relative_air1(tws, twd, phi, theta, psi, u, v, w, p, q, r, px, 0.0, pz,
-                                    oz)
+    fx, fy, _fz, _h = relative_air_at1(frame, tws, u, v, w, p, q, r, px, 0.0, pz, oz)
     vv = math.hypot(fx, fy)
     awa = math.atan2(-fy, -fx)
     set_coefficients1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, k,
@@ -197,8 +197,7 @@ def body1(tabc, slot, sets, glob, kheff_c, fcd_knots, fcd_coef, windage, k: int,
         row = windage[i]
         ze, af, asd = element_state1(row, rfm, sh)
         ex_, ez_ = ox - row[0], oz - ze
-        ex, ey, _ez, _he = relative_air1(tws, twd, phi, theta, psi, u, v, w, p, q, r, ex_, 0.0,
-                                         ez_, oz)
+        ex, ey, _ez, _he = relative_air_at1(frame, tws, u, v, w, p, q, r, ex_, 0.0, ez_, oz)
         ve = math.hypot(ex, ey)
         vs = max(ve, 1e-9)
         dv = 0.5 * RHO_AIR * drag_area1(row, af, asd, -ex / vs, abs(ey) / vs) * ve
