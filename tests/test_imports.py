@@ -15,7 +15,12 @@ imports ``yachtsim.cli``.
 from __future__ import annotations
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
+
+import pytest
 
 import yachtsim
 
@@ -222,3 +227,29 @@ if __name__ == "__main__":
     g = import_graph(_package_files())
     for c in find_cycles(g):
         print(_describe(g, c))
+
+
+#: libraries that `yachtsim run` and `yachtsim polar` do not use (scipy.interpolate alone
+#: cost 0.54 s a process before the C1 interpolation of forces/interp.py replaced it; numba
+#: is used (the compiled kernel), and numba itself imports scipy and scipy.linalg)
+HEAVY = ("scipy.interpolate", "scipy.optimize", "scipy.integrate", "matplotlib", "dask",
+         "distributed", "pandas", "pyarrow", "bokeh")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [
+    ["polar", "yd41", "--tws-kn", "10", "--twa-deg", "90", "-o", "{tmp}/p.json"],
+    ["run", "tack", "--dt", "0.1", "-o", "{tmp}/t.mcap"],
+], ids=["polar", "run"])
+def test_run_and_polar_do_not_import_what_they_do_not_use(argv, tmp_path):
+    code = ("import runpy, sys\n"
+            f"sys.argv = ['yachtsim'] + {[a.format(tmp=tmp_path) for a in argv]!r}\n"
+            "try:\n    runpy.run_module('yachtsim', run_name='__main__')\n"
+            "except SystemExit as e:\n    code = e.code\n"
+            f"print('HEAVY', sorted(m for m in {HEAVY!r} if m in sys.modules), code)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=300)
+    line = [x for x in out.stdout.splitlines() if x.startswith("HEAVY")]
+    assert line, out.stderr[-2000:]
+    assert line[-1] in ("HEAVY [] 0", "HEAVY [] None"), line[-1]
