@@ -129,7 +129,9 @@ def test_vcg_gives_gm_from_main_dimensions():
 
 
 def test_water_ballast_run():
-    # ORC 3.4.4: 400 kg in the windward tank at 0.9 x CARM (2.033395 m), and a heavier boat
+    # ORC 3.4.4: 400 kg in the windward tank at 0.9 x CARM (2.033395 m) and 0.5 x the aft
+    # freeboard (1.5 m) above the waterline (the YD-41 gives no VCG: the reference is the
+    # waterline, forces.stability.ballast), and a heavier boat
     b = yd41()
     b = dataclasses.replace(b, stability=dataclasses.replace(b.stability,
                                                              water_ballast_kg=400.0))
@@ -138,7 +140,8 @@ def test_water_ballast_run():
     rm0 = righting_moment(m0, np.radians(20.0), 3.0, 1.0)
     rm1 = righting_moment(m1, np.radians(20.0), 3.0, 1.0)
     assert float(rm1.ballast_Nm) == pytest.approx(
-        400 * 0.9 * 2.033395 * G * math.cos(math.radians(20)), rel=2e-4)
+        400 * G * (0.9 * 2.033395 * math.cos(math.radians(20))
+                   - 0.75 * math.sin(math.radians(20))), rel=2e-4)
     assert float(rm0.ballast_Nm) == 0.0
     from yachtsim.forces.hydro import resistance_orc
 

@@ -10,6 +10,7 @@ from yachtsim.forces.boat.model import (
     FlyingHeadsail,
     Headsail,
     Hull,
+    Hydrofoil,
     Keel,
     Mainsail,
     MassProperties,
@@ -21,11 +22,12 @@ from yachtsim.forces.boat.model import (
     Spinnaker,
     Stability,
     TrimTab,
+    WaterBallast,
 )
 
 __all__ = [
     "Boat", "Centreboard", "Crew", "Dynamics", "FlyingHeadsail", "Headsail", "Hull",
-    "HullParameters", "Keel", "MassProperties", "Mainsail", "Mizzen", "Propeller", "Rig",
-    "RigConfig", "Rudder", "Spinnaker", "Stability", "TrimTab", "boat_from_dict", "boat_to_dict",
-    "crew_weight_kg", "hull_parameters", "load_boat",
+    "HullParameters", "Hydrofoil", "Keel", "MassProperties", "Mainsail", "Mizzen", "Propeller",
+    "Rig", "RigConfig", "Rudder", "Spinnaker", "Stability", "TrimTab", "WaterBallast",
+    "boat_from_dict", "boat_to_dict", "crew_weight_kg", "hull_parameters", "load_boat",
 ]

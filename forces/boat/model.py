@@ -141,6 +141,8 @@ class Keel(Foil):
                                      min=0.0, max=1.0e5)
     max_cant_deg: float = param("maximum cant angle of a canting keel (0: fixed keel)", "deg",
                                 0.0, min=0.0, max=60.0)
+    cant_rate_deg_s: float = param("canting rate of the keel ram (simulator; a canting keel "
+                                   "swings in seconds)", "deg/s", 3.0, min=0.1, max=30.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -168,6 +170,65 @@ class Centreboard(Foil):
                                     "m", 0.0, min=0.0, max=5.0)
     inclination_deg: float = param("inclination of bilge boards from vertical", "deg", 0.0,
                                    min=0.0, max=60.0)
+    retract_fraction: float = param("fraction of the span that retracts into the hull when "
+                                    "the board is up (ORC 3.4.3 bilgeboard fraction; 0: a fixed "
+                                    "board, no board-up run)", "", 1.0, min=0.0, max=1.0)
+    rate_m_s: float = param("hoisting / lowering rate of the board (simulator)", "m/s", 0.1,
+                            min=0.005, max=2.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class WaterBallast:
+    """Water ballast tanks, one each side (ORC 3.4.4). ``None``: the ORC assumed positions.
+
+    The VPP runs with the windward tank full and empty and keeps the faster per point; a
+    ``fresh`` ballast (ORC 2016) is never emptied: shifted to windward upwind (TWA < 90 deg),
+    carried on the centreline downwind (see docs/vpp.md, "Run sequences").
+    """
+
+    volume_m3: float = param("volume of ONE tank (the windward tank when filled)", "m^3",
+                             min=0.0, max=20.0, min_exclusive=True)
+    kind: str = param("standard (filled and emptied: runs with and without, ORC 3.4.4) or "
+                      "fresh (ORC 2016: shifted to windward upwind, not emptied downwind)", "",
+                      "standard", choices=("standard", "fresh"))
+    density_kg_m3: float = param("density of the ballast water", "kg/m^3", 1025.0,
+                                 min=990.0, max=1040.0)
+    vcg_m: float | None = param("height of the tank centre above the waterline (None: 0.50 x "
+                                "hull.freeboard_aft_m, ORC 3.4.4)", "m", None, min=-3.0, max=5.0)
+    lcg_m: float | None = param("tank centre aft of the forward end of the waterline (None: "
+                                "0.70 x LOA from the bow, ORC 3.4.4)", "m", None,
+                                min=-5.0, max=45.0)
+    arm_m: float | None = param("lateral arm of the tank centre from the centreline (None: "
+                                "0.90 x the crew arm, ORC 3.4.4)", "m", None, min=0.0, max=6.0)
+    pump_rate_m3_s: float = param("transfer rate from tank to tank (simulator)", "m^3/s",
+                                  0.01, min=1e-4, max=1.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Hydrofoil:
+    """Lifting hydrofoils of a foiling or semifoiling yacht (ORC 3.5, eqs. 3.9-3.12).
+
+    One working foil: the leeward foil carries the vertical force (ORC 3.5.2: the windward foil
+    is not active), at ``lateral_arm_m`` to leeward and ``z_m`` below the waterline.
+    """
+
+    area_m2: float = param("horizontal projection of the lifting foil area A_foil (ORC eq. "
+                           "3.9)", "m^2", min=0.01, max=20.0)
+    span_m: float = param("span of the lifting foil (induced drag, lifting line)", "m",
+                          min=0.1, max=12.0)
+    cl_max: float = param("maximum lift coefficient (ORC 3.5.1: bounded at 0.9)", "", 0.9,
+                          min=0.05, max=0.9)
+    thickness_ratio: float = param("section thickness over chord (form factor of the friction)",
+                                   "", 0.12, min=0.02, max=0.3)
+    lateral_arm_m: float = param("centre of lift of the leeward foil from the centreline",
+                                 "m", min=0.0, max=8.0)
+    z_m: float = param("height of the centre of lift above the waterline (negative: below)",
+                       "m", -0.8, min=-8.0, max=0.0)
+    x_m: float | None = param("centre of lift aft of the forward end of the waterline (None: "
+                              "at the LCB)", "m", None, min=-5.0, max=45.0)
+    ride_height_m: float = param("clearance of the canoe body above the water when flying "
+                                 "(windage of the emerged hull, ORC 3.5.2)", "m", 0.3,
+                                 min=0.0, max=3.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -448,6 +509,8 @@ class Boat:
     keel: Keel | None = None
     rudders: tuple[Rudder, ...] = ()
     centreboard: Centreboard | None = None
+    water_ballast: WaterBallast | None = None
+    hydrofoil: Hydrofoil | None = None
     trim_tab: TrimTab | None = None
     propeller: Propeller | None = None
     stability: Stability = field(default_factory=Stability)

@@ -96,6 +96,7 @@ def cross_checks(boat: Boat, file: str) -> list[str]:
     _mass_checks(boat, err)
     _appendage_checks(boat, err)
     _sail_checks(boat, err)
+    _movable_checks(boat, err)
     if boat.crew.n_trapeze > 0 and boat.crew.hiking != "trapeze":
         err("crew.n_trapeze", boat.crew.n_trapeze, "needs crew.hiking = 'trapeze'")
     return out
@@ -286,6 +287,69 @@ def _appendage_checks(boat: Boat, err) -> None:
         if f.tip_chord_m > 2.0 * f.root_chord_m:
             err(f"{name}.tip_chord_m", f.tip_chord_m, f"must be at most twice the root chord "
                 f"({f.root_chord_m:g} m)")
+
+
+def _movable_checks(boat: Boat, err) -> None:
+    """Canting keel, boards, water ballast and hydrofoils (ORC 3.4-3.5)."""
+    h = boat.hull
+    k = boat.keel
+    disp = _displacement_kg(boat)
+    beam = h.beam_max_m or h.bwl_m
+    if k is not None and k.max_cant_deg > 0 and not k.ballast_kg:
+        err("keel.ballast_kg", k.ballast_kg, "a canting keel (keel.max_cant_deg > 0) needs its "
+            "ballast mass (> 0 kg): the cant moves it to windward")
+    c = boat.centreboard
+    if c is not None and c.kind == "bilgeboards" and c.lateral_offset_m <= 0:
+        err("centreboard.lateral_offset_m", c.lateral_offset_m, "bilge boards sit off the "
+            "centreline: give a lateral offset > 0 m (0 is a daggerboard: kind = 'daggerboard')")
+    if c is not None and c.kind != "bilgeboards" and c.lateral_offset_m > 0:
+        err("centreboard.lateral_offset_m", c.lateral_offset_m, f"a {c.kind} is on the "
+            "centreline (ORC 3.4.3: lateral position 0); off-centre boards are "
+            "kind = 'bilgeboards'")
+    if c is not None and beam is not None and c.lateral_offset_m > 0.5 * beam:
+        err("centreboard.lateral_offset_m", c.lateral_offset_m, f"must be at most half the "
+            f"beam ({0.5 * beam:g} m)")
+    w = boat.water_ballast
+    if w is not None:
+        if boat.stability.water_ballast_kg > 0:
+            err("water_ballast.volume_m3", w.volume_m3, "give the water ballast once: either "
+                "[water_ballast] or stability.water_ballast_kg, not both")
+        mass = w.volume_m3 * w.density_kg_m3
+        if disp is not None and mass > 0.6 * disp:
+            err("water_ballast.volume_m3", w.volume_m3, f"{mass:.0f} kg of water must be at "
+                f"most 60 % of the displacement ({disp:.0f} kg)")
+        if beam is not None and w.arm_m is not None and w.arm_m > 0.5 * beam:
+            err("water_ballast.arm_m", w.arm_m, f"must be at most half the beam "
+                f"({0.5 * beam:g} m): the tank is inside the hull")
+        fb = max(h.freeboard_fwd_m, h.freeboard_aft_m)
+        if w.vcg_m is not None and w.vcg_m > fb:
+            err("water_ballast.vcg_m", w.vcg_m, f"must be at most the freeboard ({fb:g} m): "
+                "the tank is inside the hull")
+        loa = h.loa_m or h.lwl_m
+        if w.lcg_m is not None and loa is not None and not -0.3 * loa <= w.lcg_m <= loa:
+            err("water_ballast.lcg_m", w.lcg_m, f"must lie within the hull, -0.3 .. 1 x LOA "
+                f"({loa:g} m) aft of the forward end of the waterline")
+    f = boat.hydrofoil
+    if f is not None:
+        ar = f.span_m ** 2 / f.area_m2
+        if not 1.0 <= ar <= 40.0:
+            err("hydrofoil.span_m", f.span_m, f"aspect ratio span^2 / area = {ar:.3g}: must be "
+                "1 .. 40 (check the units of span_m and area_m2)")
+        if beam is not None and f.lateral_arm_m > 1.5 * beam:
+            err("hydrofoil.lateral_arm_m", f.lateral_arm_m, f"must be at most 1.5 x the beam "
+                f"({1.5 * beam:g} m)")
+        if disp is not None:
+            from yachtsim.forces.constants import G
+
+            v_to = math.sqrt(disp * G / (0.5 * RHO_WATER * f.cl_max * f.area_m2))
+            if v_to > 30.0:
+                err("hydrofoil.area_m2", f.area_m2, f"the take-off speed (ORC eq. 3.11) "
+                    f"would be {v_to / 0.514444:.0f} kn: a foil that lifts the "
+                    f"{disp:.0f} kg boat below 58 kn needs at least "
+                    f"{disp * G / (0.5 * RHO_WATER * f.cl_max * 900.0):.3g} m^2")
+        if boat.stability.dss_area_m2 > 0:
+            err("hydrofoil.area_m2", f.area_m2, "a boat has either a DSS foil "
+                "(stability.dss_area_m2) or lifting hydrofoils ([hydrofoil]), not both")
 
 
 def _sail_checks(boat: Boat, err) -> None:

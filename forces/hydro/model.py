@@ -212,7 +212,7 @@ def _immersed_fraction(root_depth: np.ndarray, lat: np.ndarray, incl: np.ndarray
 
 
 def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = False,
-                board_down: bool = True, water_ballast: bool = False,
+                board_down: bool = True, water_ballast: bool | str = False,
                 rho: float = RHO_WATER, nu: float = NU_WATER, sea: str = "orc") -> HydroModel:
     """Precompute the hydrodynamic model of ``boat`` (ORC chapter 6 and section 4.4).
 
@@ -225,8 +225,10 @@ def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = Fa
     ``keel_canted``: canting keel at its maximum cant (ORC 3.4.1 second run).
     ``board_down``: centreboard / daggerboard / bilge boards down (ORC 3.4.2-3.4.3: the VPP
     runs with the board up and down and keeps the faster); False ignores the board.
-    ``water_ballast``: the windward tank filled (ORC 3.4.4): displacement and volume grow by
-    ``stability.water_ballast_kg``, which adds a righting moment at 0.9 x the crew arm.
+    ``water_ballast``: True: the windward tank filled (ORC 3.4.4): displacement and volume grow
+    by the tank's water (``[water_ballast]`` or ``stability.water_ballast_kg``), which adds a
+    righting moment at the tank (``forces.stability.ballast``); "centre": the water aboard on
+    the centreline (fresh water ballast downwind, ORC 3.4.4 2016): weight, no moment.
     """
     if not board_down and boat.centreboard is not None:
         import dataclasses
@@ -240,7 +242,9 @@ def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = Fa
         raise UserError(f"sea = {sea!r}: use flat (flat water) or orc (ORC waves, 6.8)")
     hp = hull_parameters(boat)
     notes: list[str] = list(hp.notes)
-    wb = boat.stability.water_ballast_kg if water_ballast else 0.0
+    from yachtsim.forces.stability.ballast import water_ballast_mass_kg
+
+    wb = water_ballast_mass_kg(boat) if water_ballast else 0.0
     if wb > 0:
         import dataclasses
 
@@ -449,7 +453,8 @@ def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = Fa
     gyr, kyy = waves.pitch_gyradius(lsm1, hp.lsm4_m, gyr_inc)
     raw_shape = waves.raw_shape_terms(l_raw, hp.bwl_m, hp.tc_m, gyr)
     pipa = propeller.pipa_m2(boat.propeller, lsm1)
-    stab = build_stability(boat, hp, keel_canted, water_ballast_kg=wb)
+    stab = build_stability(boat, hp, keel_canted, water_ballast_kg=wb,
+                           ballast_windward=water_ballast != "centre")
     notes += list(stab.notes)
 
     chans = np.stack([rr_up, rr_down, rr_app, drr20, imm, L], axis=1)

@@ -19,13 +19,15 @@
   RMV of -12 % of RM at 20 deg for the YD-41; the reading used gives -3 %.
 * Movable ballast: canting keel (``keel.max_cant_deg`` with ``keel.ballast_kg``) canted to
   windward, CG at 0.85 of the fin span below the root (bulb); water ballast (ORC 3.4.4) in
-  the windward tank at 0.9 x the crew arm.
+  the windward tank at 0.9 x the crew arm and 0.5 x the aft freeboard high
+  (:mod:`forces.stability.ballast`).
 * DSS: lift ``q A CL`` at the lateral arm, capped at ``dss_max_fraction`` of the hull RM at 25
   deg (ORC 4.4: "capped at a percentage of the typical sailing righting moment").
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -66,6 +68,7 @@ class StabilityModel:
     lps_deg: float
     source: str
     water_ballast_moment_kgm: float = 0.0  # ORC 3.4.4: tank weight x 0.9 crew arm
+    water_ballast_height_kgm: float = 0.0  # tank weight x its height above the boat's CG
     notes: tuple[str, ...] = ()
 
     @cached_property
@@ -158,8 +161,11 @@ def crew_moment(boat: Boat, hp: HullParameters, crew_kg: float) -> tuple[float, 
 
 
 def build_stability(boat: Boat, hp: HullParameters, keel_canted: bool = False,
-                    water_ballast_kg: float = 0.0) -> StabilityModel:
-    """Precompute the righting-moment model of ``boat`` (ORC 4.4)."""
+                    water_ballast_kg: float = 0.0, ballast_windward: bool = True
+                    ) -> StabilityModel:
+    """Precompute the righting-moment model of ``boat`` (ORC 4.4). ``water_ballast_kg`` > 0:
+    the tank is full (its weight is in ``hp``), in the windward tank (``ballast_windward``)
+    or on the centreline (fresh water ballast downwind, ORC 3.4.4)."""
     st = boat.stability
     notes: list[str] = []
     disp = hp.displacement_kg
@@ -218,12 +224,23 @@ def build_stability(boat: Boat, hp: HullParameters, keel_canted: bool = False,
     gz_c = pchip(h, gz, "hold")
     gz25 = float(gz_c(25 * DEG))
     dss_coef = 0.5 * RHO_WATER * st.dss_area_m2 * st.dss_cl * st.dss_arm_m
+    wb_a = wb_b = 0.0
+    if water_ballast_kg > 0:
+        from yachtsim.forces.stability.ballast import tank, tank_moment_terms
+
+        t = tank(boat, hp.loa_m, hp.lwl_m, carm)
+        if t is not None:
+            t = dataclasses.replace(t, mass_kg=water_ballast_kg)
+            wb_a, wb_b = tank_moment_terms(t, ballast_windward)
+            where = (f"windward tank, arm {t.arm_m:.2f} m, VCG {t.vcg_m:.2f} m"
+                     if ballast_windward else "on the centreline")
+            notes.append(f"water ballast: {water_ballast_kg:.0f} kg, {where} (ORC 3.4.4)")
     return StabilityModel(
         heel_nodes_rad=h, gz_nodes_m=gz, gz=gz_c, displacement_kg=disp, crew_kg=cw,
         crew_moment_kgm=moment, crew_arm_m=carm, rmv_coef=rmv_coef, ballast_kg=ballast,
         ballast_depth_m=depth, cant_rad=cant, dss_coef=dss_coef,
         dss_cap_nm=st.dss_max_fraction * disp * G * gz25, rm4_m=0.43 * hp.draft_max_m,
-        water_ballast_moment_kgm=water_ballast_kg * 0.9 * carm,
+        water_ballast_moment_kgm=wb_a, water_ballast_height_kgm=wb_b,
         lps_deg=lps_deg, source=source, notes=tuple(notes))
 
 
@@ -275,7 +292,7 @@ def limit_of_positive_stability_deg(model: object) -> float:
 
 STAB_COLS = ("gz_slope_lo", "gz_slope_hi", "displacement_kg", "crew_moment_kgm", "rmv_coef",
              "ballast_kg", "ballast_depth_m", "cant_rad", "water_ballast_moment_kgm", "dss_coef",
-             "dss_cap_nm")
+             "dss_cap_nm", "water_ballast_height_kgm")
 
 
 def stability_arrays(model: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -285,7 +302,7 @@ def stability_arrays(model: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     kn, co, lo, hi = cubic_arrays(s.gz)
     sc = np.array([lo, hi, s.displacement_kg, s.crew_moment_kgm, s.rmv_coef, s.ballast_kg,
                    s.ballast_depth_m, s.cant_rad, s.water_ballast_moment_kgm, s.dss_coef,
-                   s.dss_cap_nm], dtype=float)
+                   s.dss_cap_nm, s.water_ballast_height_kgm], dtype=float)
     return kn, co, sc
 
 
@@ -313,8 +330,8 @@ def righting_moment1(gz_knots: np.ndarray, gz_coef: np.ndarray, sc: np.ndarray,
     if sc[5] > 0 and sc[7] > 0:
         total += sgn * sc[5] * G * sc[6] * (
             math.sin(sc[7]) * ca - (1 - math.cos(sc[7])) * math.sin(a))
-    if sc[8] > 0:
-        total += sgn * sc[8] * G * ca
+    if sc[8] > 0:  # the windward tank (forces.stability.ballast)
+        total += sgn * G * (sc[8] * ca - sc[11] * math.sin(a))
     if sc[9] > 0:
         total += sgn * min(sc[9] * speed_ms * speed_ms * ca, sc[10])
     return total
@@ -352,7 +369,8 @@ def righting_moment(model: object, heel_rad: np.ndarray, speed_ms: np.ndarray,
     else:
         bal = np.zeros_like(hull)
     if s.water_ballast_moment_kgm > 0:
-        bal = bal + sgn * s.water_ballast_moment_kgm * G * np.cos(a)
+        bal = bal + sgn * G * (s.water_ballast_moment_kgm * np.cos(a)
+                               - s.water_ballast_height_kgm * np.sin(a))
     if s.dss_coef > 0:
         dss = sgn * np.minimum(s.dss_coef * v * v * np.cos(a), s.dss_cap_nm)
     else:
