@@ -53,7 +53,30 @@ def csv_text(p: Polar) -> str:
         for key, nd in (("angle_deg", 1), ("vmg_kn", 3), ("speed_kn", 3)):
             lines.append(f"{name}_{key}," + ",".join(_fmt(d[key][i], nd, ok=conv[i])
                                                       for i in range(p.tws_kn.size)))
+    lines += config_block(p)
     return "\n".join(lines) + "\n"
+
+
+def config_block(p: Polar) -> list[str]:
+    """The CSV's extra block of a boat solved in several runs (ORC 3.4, ``vpp.runs``): the
+    winning run per point (``config_<TWA>``, ``config_beat``, ``config_run`` rows) and, for a
+    foiling boat, the regime (``regime_*`` rows); empty cells where a point did not converge.
+    ``read_polar`` skips these rows."""
+    m = p.meta
+    out: list[str] = []
+    for key, label, head in (("run_config", "config", "winning run (ORC 3.4 run sequence)"),
+                             ("regime", "regime", "regime (ORC 3.5)")):
+        grid = m.get(key)
+        if grid is None:
+            continue
+        out.append(f"# {head} per point")
+        for j, a in enumerate(p.twa_deg):
+            out.append(f"{label}_{a:g}," + ",".join(grid[i][j] or "" for i in
+                                                   range(p.tws_kn.size)))
+        for opt in ("beat", "run"):
+            vals = m.get(f"{opt}_{key}") or [None] * p.tws_kn.size
+            out.append(f"{label}_{opt}," + ",".join(v or "" for v in vals))
+    return out
 
 
 def speed_curve(p: Polar, i: int) -> tuple[np.ndarray, np.ndarray]:
@@ -222,6 +245,7 @@ def certificate_text(p: Polar, h: dict[str, Any], timings: bool = False) -> str:
 
     out = [f"yachtsim velocity prediction certificate: {p.boat}  ({_setting(p)})", ""]
     out += particulars_lines(p)
+    out += runs_lines(p)
     out += header("Rated boat velocities in knots (cf. ORC Table 8.1)")
     out.append(row("Beat Angles", p.beat["angle_deg"], p.beat_converged, 1, "°"))
     out.append(row("Beat VMG", p.beat["vmg_kn"], p.beat_converged, 2))
@@ -267,6 +291,25 @@ def certificate_text(p: Polar, h: dict[str, Any], timings: bool = False) -> str:
     out.append(f"{nnc} point(s) did not converge" + (" (marked nc)" if nnc else "")
                + (f"; compute {p.compute_s:.3f} s" if timings else ""))
     return "\n".join(out) + "\n"
+
+
+def runs_lines(p: Polar) -> list[str]:
+    """The VPP runs of a boat with movable ballast or boards (ORC 3.4, ``vpp.runs``): each
+    run's configuration and MHSD, and which run the beat and the run optima used."""
+    runs = p.meta.get("runs")
+    if not runs:
+        return []
+    out = ["VPP runs (ORC 3.4: the best run per point is rated)"]
+    for r in runs:
+        mhsd = r.get("mhsd_m")
+        out.append(f"  {str(r['name']).ljust(44)}MHSD {_fmt(mhsd, 3)} m  "
+                   f"displacement {_fmt(r.get('displacement_kg'), 0)} kg"
+                   + (f"  ({r['twa_range']} only)" if r.get("twa_range", "all") != "all" else ""))
+    for opt, title in (("beat", "Beat"), ("run", "Run")):
+        vals = p.meta.get(f"{opt}_run_config") or []
+        out.append(f"  {title} optimum run: " + ", ".join(
+            f"{t:g} kt {v or NC}" for t, v in zip(p.tws_kn, vals, strict=False)))
+    return out + [""]
 
 
 def particulars_lines(p: Polar) -> list[str]:

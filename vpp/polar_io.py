@@ -145,6 +145,8 @@ def _our_csv(p: Path, lines: list[str]) -> Polar:
     grid_rows: dict[float, list[float]] = {}
     extra: dict[str, list[float]] = {}
     for k, cells in enumerate(reader[1:], start=2):
+        if cells and re.fullmatch(r"(config|regime)_[a-z0-9_.]+", cells[0]):
+            continue  # the run-configuration block (vpp.exports.config_block)
         if len(cells) != tws.size + 1:
             raise UserError(f"{p}: line {k}: {len(cells) - 1} values for {tws.size} wind "
                             "speeds in the header")

@@ -435,6 +435,18 @@ def build_hydro(boat: Boat, rr_method: str | None = None, keel_canted: bool = Fa
         # ORC eqs. 4.21-4.26: DEF = hull + keel draft at the board + board extension
         depth_cb = hp.tc_m + cb.span_m
         te_app = max(te_app, induced.mhsd_reduced_draft(hp.ams1_m2, depth_cb, hp.btr))
+    if canting and keel_canted:
+        # ORC 3.4.1-3.4.3: the canted run's MHSD from the deepest of the canted keel, the
+        # (leeward) board down and the aft rudder (vpp.runs)
+        deep = hp.tc_m + k.span_m * math.cos(cant)
+        te_app = induced.mhsd_reduced_draft(hp.ams1_m2, deep, hp.btr)
+        if cb is not None:
+            te_app = max(te_app, induced.mhsd_reduced_draft(
+                hp.ams1_m2, hp.tc_m + cb.span_m * math.cos(math.radians(cb.inclination_deg)),
+                hp.btr))
+        for r in boat.rudders[-1:]:
+            te_app = max(te_app, -_foil_root_z(r, hp, "rudder")
+                         + r.span_m * math.cos(math.radians(r.inclination_deg)))
     if canting and board_cl:
         trough = 0.5
     if canting and twin_boards:

@@ -54,7 +54,27 @@ def summary(path: str) -> dict[str, Any]:
         "sail_areas_m2": areas,
         "notes": list(hp.notes) + notes,
         "warnings": warnings_for(boat, str(path)),
+        **_movable(boat, hp),
     }
+
+
+def _movable(boat: Any, hp: Any) -> dict[str, Any]:
+    """The VPP runs of ORC 3.4-3.5 (only for boats with more than one) and the take-off
+    speed (eq. 3.11) of a foiler."""
+    from yachtsim.vpp.runs import run_sequence
+
+    out: dict[str, Any] = {}
+    runs = [r.name for r in run_sequence(boat)]
+    if runs != ["standard"]:
+        out["vpp_runs"] = runs
+    if boat.hydrofoil is not None:
+        from yachtsim.forces.constants import KNOT, G
+        from yachtsim.forces.hydro.foils import takeoff_speed_ms
+
+        f = boat.hydrofoil
+        out["takeoff_speed_kn"] = takeoff_speed_ms(hp.displacement_kg * G, f.area_m2,
+                                                   f.cl_max) / KNOT
+    return out
 
 
 def _sail_areas(boat: Any) -> tuple[dict[str, float], list[str]]:
@@ -88,6 +108,10 @@ def run_check(args: argparse.Namespace) -> int:
     ]
     for name, area in s["sail_areas_m2"].items():
         rows.append((f"sail {name}", f"{area:.2f} m^2"))
+    if "takeoff_speed_kn" in s:
+        rows.append(("take-off speed", f"{s['takeoff_speed_kn']:.2f} kn (ORC eq. 3.11)"))
+    for i, r in enumerate(s.get("vpp_runs", [])):
+        rows.append(("VPP runs (ORC 3.4-3.5)" if i == 0 else "", r))
     width = max(len(r[0]) for r in rows)
     for k, v in rows:
         print(f"  {k:<{width}}  {v}")

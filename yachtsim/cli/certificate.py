@@ -41,14 +41,14 @@ def run(args: argparse.Namespace) -> int:
     )
     from yachtsim.forces.boat import load_boat
     from yachtsim.vpp.exports import certificate_text
-    from yachtsim.vpp.grids import solve_polar
     from yachtsim.vpp.handicap import compute_handicaps
+    from yachtsim.vpp.runs import solve_runs
 
     check_distinct_outputs({"-o": args.output}, [args.boat])
     if args.output:
         check_output_path(args.output, args.force)
-    p = solve_polar(load_boat(args.boat), mode=args.mode, sea=args.sea or "orc",
-                    rr_method=args.rr_method)
+    p = solve_runs(load_boat(args.boat), mode=args.mode, sea=args.sea or "orc",
+                   rr_method=args.rr_method)
     h = compute_handicaps(p)
     text = certificate_text(p, h)
     if args.output:

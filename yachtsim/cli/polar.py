@@ -129,7 +129,8 @@ def run(args: argparse.Namespace) -> int:
     )
     from yachtsim.forces.boat import load_boat
     from yachtsim.forces.errors import UserError
-    from yachtsim.vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN, solve_polar
+    from yachtsim.vpp.grids import DEFAULT_TWA_DEG, DEFAULT_TWS_KN
+    from yachtsim.vpp.runs import solve_runs
 
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"{args.plot}: --plot writes a PNG file (name it .png)")
@@ -154,9 +155,9 @@ def run(args: argparse.Namespace) -> int:
     twa = args.twa_deg or DEFAULT_TWA_DEG
     big = len(tws) * (len(twa) + 2) > 250
     progress = _progress if (big and sys.stderr.isatty()) else None
-    p = solve_polar(boat, tws, twa, mode=args.mode, check_optimality=args.check_optimality,
-                    progress=progress, chunk_points=200 if progress else 400,
-                    sea=args.sea or "orc", rr_method=args.rr_method)
+    p = solve_runs(boat, tws, twa, mode=args.mode, check_optimality=args.check_optimality,
+                   progress=progress, chunk_points=200 if progress else 400,
+                   sea=args.sea or "orc", rr_method=args.rr_method)
     if args.vmc:
         from yachtsim.vpp.vmc import vmc
 
