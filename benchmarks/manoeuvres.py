@@ -2,6 +2,7 @@
 
     python benchmarks/manoeuvres.py [--json] [--boats yd41,orc40,sportboat]
                                     [--tws 4,8,12,16,20,25] [--kinds tack,gybe] [--dt 0.05]
+    python benchmarks/manoeuvres.py --helm [--json] [--boats ...] [--tws 6,8,10,12,16,20]
 
 For each boat, kind and TWS :func:`yachtsim.sim.manoeuvre_table.manoeuvre_table` starts the
 boat steady at the beat (tack) or run (gybe) angle of the model the simulator integrates and
@@ -11,6 +12,10 @@ peak heel above steady, peak rudder, overshoot and settle time (definitions in
 ``docs/sim.md``). Cells outside the published experience for a 12 m keelboat are marked
 ``*`` (tack: heading change 6-15 s, speed drop 15-45 %, 0.5-2 boat lengths lost; gybe:
 0.2-1 boat lengths; the autopilot's goals: overshoot under 3 deg, settled within 10 s).
+
+``--helm`` prints instead the steady helm on the beat (:func:`yachtsim.sim.balance.helm_table`):
+rudder angle (+ = lee helm), heel, leeway, the rudder's zero-load angle and its load, the yaw
+moments by source (kN m, + luffs) and the sail-plan leads (``docs/sim.md``, "Helm").
 """
 
 from __future__ import annotations
@@ -63,7 +68,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tws", default="4,8,12,16,20,25")
     ap.add_argument("--kinds", default="tack,gybe")
     ap.add_argument("--dt", type=float, default=0.05)
+    ap.add_argument("--helm", action="store_true", help="steady helm on the beat instead")
     args = ap.parse_args(argv)
+    if args.helm:
+        return helm(args)
 
     from yachtsim.sim.manoeuvre_table import manoeuvre_table
 
@@ -86,6 +94,46 @@ def main(argv: list[str] | None = None) -> int:
                          default=lambda o: None if isinstance(o, float) else str(o)))
     else:
         print(f"{len(rows)} runs in {wall:.0f} s wall")
+    return 0
+
+
+HELM_COLUMNS = (("tws_kn", "TWS", "{:4.0f}"), ("twa_deg", "TWA", "{:5.1f}"),
+                ("speed_kn", "V kn", "{:5.2f}"), ("heel_deg", "heel", "{:5.1f}"),
+                ("leeway_deg", "leeway", "{:5.1f}"), ("rudder_deg", "helm", "{:+5.1f}"),
+                ("rudder_zero_load_deg", "0-load", "{:+5.1f}"),
+                ("rudder_load_deg", "load", "{:+5.1f}"))
+HELM_MOMENTS = ("sails_side", "sails_heel", "hull_lift", "keel", "rudder", "munk")
+
+
+def helm(args: argparse.Namespace) -> int:
+    from yachtsim.sim.balance import helm_table
+
+    tws = tuple(float(x) for x in (args.tws if args.tws != "4,8,12,16,20,25"
+                                   else "6,8,10,12,16,20").split(","))
+    rows: list[dict] = []
+    t0 = time.perf_counter()
+    for name in args.boats.split(","):
+        recs = helm_table(ROOT / "scenarios" / "boats" / f"{name}.toml", tws)
+        rows += recs
+        if args.json:
+            continue
+        r0 = recs[0]
+        print(f"\n{r0['boat']}: sail CE {r0['ce_x_m']:.2f} m aft of FP, CLR (keel + rudders) "
+              f"{r0['clr_x_m']:.2f} m, keel CP {r0['keel_cp_x_m']:.2f} m; lead "
+              f"{r0['lead_pct_lwl']:.1f} % LWL ({r0['lead_keel_cp_pct_lwl']:.1f} % ahead of "
+              "the keel CP)")
+        print("    " + " ".join(f"{h:>7}" for _, h, _ in HELM_COLUMNS)
+              + " | yaw moments kN m (+ luffs): " + " ".join(f"{h:>10}" for h in HELM_MOMENTS))
+        for r in recs:
+            cells = [f"{fmt.format(r[k]):>7}" for k, _, fmt in HELM_COLUMNS]
+            mom = [f"{r[k] / 1e3:10.2f}" for k in HELM_MOMENTS]
+            print("    " + " ".join(cells) + " | " + " " * 27 + " ".join(mom))
+    wall = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps({"rows": rows, "wall_s": round(wall, 1),
+                          "date": time.strftime("%Y-%m-%d")}))
+    else:
+        print(f"{len(rows)} steady states in {wall:.0f} s wall")
     return 0
 
 

@@ -74,21 +74,69 @@ def test_steady_state_equals_the_balanced_vpp(tws_kn, twa):
     assert abs(info.rudder_rad[0] - vs.rudder_rad) < 1.0 * DEG
 
 
+@lru_cache(maxsize=4)
+def _dyn_of(name: str):
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.sim.api import vpp_forces
+    from yachtsim.sim.dynamics import build_dynamics
+
+    boat = load_boat(ROOT / "scenarios" / "boats" / f"{name}.toml")
+    bf = vpp_forces(boat)
+    return boat, build_dynamics(boat, aero=bf.aero, hydro=bf.hydro)
+
+
 @pytest.mark.slow
+@pytest.mark.parametrize("boat_name", ["yd41", "orc40"])
 @pytest.mark.parametrize("tws_kn", [12.0, 16.0])
-def test_weather_helm_upwind(tws_kn):
+def test_weather_helm_upwind(tws_kn, boat_name):
     """Real yachts carry 1-5 deg of weather helm upwind. On starboard tack weather helm is a
     negative rudder angle (the rudder turns the bow to port, away from the wind it wants to
-    round up into). The YD-41's comes from the heeled canoe body's Munk moment
-    (forces.hydro.added_mass); without it the boat had 4.6 deg of lee helm at 12 kn."""
+    round up into). It comes from heel (the heeled canoe body's Munk moment,
+    forces.hydro.added_mass, and the drive offset to leeward); without the Munk moment the
+    YD-41 had 4.6 deg of lee helm at 12 kn. The ORC-40 had +5.2 / +0.7 deg (lee) at 12 / 16 kn
+    with the default mast and keel positions (sail-plan lead 25.8 % LWL, beyond any real
+    yacht's); its boat file now places the mast for its near-plumb stem and the fin so that
+    the bulb is centred on the LCB (lead 14.0 %): -1.7 / -4.8 deg."""
     from yachtsim.forces.wind import WindField
     from yachtsim.sim.api import beat_angle, make_env, steady_state
 
-    boat, dyn = _yd41_dyn()
+    boat, dyn = _dyn_of(boat_name)
     env = make_env(WindField(tws_ms=tws_kn * KNOT), 1)
     _, info = steady_state(dyn, env, beat_angle(boat, tws_kn * KNOT, False, 0), sail_set=0)
+    assert info.converged[0]
     helm = -info.rudder_rad[0] / DEG
     assert 1.0 < helm < 8.0
+
+
+def test_yaw_balance_adds_up_and_names_the_unloaded_rudder():
+    """sim.balance.yaw_balance: the sources add up to the total yaw moment about the vertical
+    (zero in the steady state; the function itself raises when they do not); at the
+    rudder's zero-load angle the rudder's share vanishes, and off the steady state the total
+    is the rudder's change. Sportboat, 8 kn beat: sailed flat, its rudder is almost unloaded
+    and sits on the local flow (leeway less the keel's downwash), to leeward of the
+    centreline: the lee helm of docs/sim.md "Helm"."""
+    from yachtsim.forces.wind import WindField
+    from yachtsim.sim.api import beat_angle, make_env, steady_state
+    from yachtsim.sim.balance import COMPONENTS, geometric_lead, yaw_balance
+
+    boat, dyn = _dyn_of("sportboat")
+    env = make_env(WindField(tws_ms=8 * KNOT), 1)
+    st, info = steady_state(dyn, env, beat_angle(boat, 8 * KNOT, False, 0), sail_set=0)
+    b = yaw_balance(dyn, st, env)[0]
+    assert abs(b["total"]) < 1.0
+    assert abs(sum(b[k] for k in COMPONENTS) - b["total"]) < 1e-6 * 1e3
+    assert b["rudder_deg"] - b["rudder_zero_load_deg"] == pytest.approx(b["rudder_load_deg"])
+    assert 0.0 < b["rudder_zero_load_deg"] < b["leeway_deg"]  # the downwash takes a part
+    assert abs(b["rudder_load_deg"]) < 1.5 and abs(b["heel_deg"]) < 2.0
+    # the same state with the rudder at its zero-load angle: the rudder's share vanishes
+    st.act["rudder"] = np.array([b["rudder_zero_load_deg"] * DEG])
+    b0 = yaw_balance(dyn, st, env)[0]
+    assert abs(b0["rudder"]) < 0.05 * abs(b["rudder"] - b0["rudder"])  # (its drag is left)
+    # a rudder angle changes the rudder's share only
+    assert abs(b0["total"] - (b["total"] - b["rudder"] + b0["rudder"])) < 1e-6 * abs(b["keel"])
+    lead = geometric_lead(dyn)
+    assert lead["ce_x_m"] < lead["clr_x_m"]  # the sail plan leads the lateral plane
+    assert abs(lead["lead_keel_cp_pct_lwl"]) < 2.0  # sail CE over the keel's quarter chord
 
 
 def test_vpp_balanced_state_balances_the_simulator_forces():
