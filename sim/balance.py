@@ -65,12 +65,10 @@ def _masked_models(hm: Any) -> dict[str, Any]:
         q = np.zeros_like(hm.foil_qcoef)
         q[idx] = hm.foil_qcoef[idx]
         out[name] = dataclasses.replace(hm, foil_qcoef=q, canoe_added_mass=None,
-                                        hull_resistance_n=zero_res, scalar_cache=())
+                                        hull_resistance_n=zero_res)
     q0 = 0.0 * hm.foil_qcoef
-    out["resistance"] = dataclasses.replace(hm, foil_qcoef=q0, canoe_added_mass=None,
-                                            scalar_cache=())
-    out["munk"] = dataclasses.replace(hm, foil_qcoef=q0, hull_resistance_n=zero_res,
-                                      scalar_cache=())
+    out["resistance"] = dataclasses.replace(hm, foil_qcoef=q0, canoe_added_mass=None)
+    out["munk"] = dataclasses.replace(hm, foil_qcoef=q0, hull_resistance_n=zero_res)
     _MASKED[id(hm)] = (hm, out)
     return out
 
@@ -80,7 +78,7 @@ def yaw_balance(dyn: Any, state: Any, env: Any, t: float = 0.0) -> list[dict[str
     ``state`` (a :class:`sim.state.BoatState`), plus ``total``, ``rudder_deg``,
     ``rudder_zero_load_deg``, ``rudder_load_deg``, ``leeway_deg``, ``heel_deg`` and
     ``sails_side_force_N`` / ``sails_arm_m`` (the side force's arm forward of the CG)."""
-    from yachtsim.forces.hydro.model import hydro_forces_body
+    from yachtsim.forces.hydro.body import hydro_forces_body
 
     x = np.concatenate([np.asarray(state.eta, float), np.asarray(state.nu, float)], axis=1)
     act = {k: np.asarray(v) for k, v in state.act.items()}
@@ -95,10 +93,13 @@ def yaw_balance(dyn: Any, state: Any, env: Any, t: float = 0.0) -> list[dict[str
         "sails_heel": ev[:, 0] * aero_m[:, 0] + ev[:, 1] * aero_m[:, 1],
     }
     hm = dyn.hydro_model
-    nu_r = parts["_nu_r"]
-    # a batch of at least two keeps the vectorised force path (the masked copies have no
-    # scalar cache)
-    rep = 2 if n == 1 else 1
+    from yachtsim.forces.wind import rotation_body_to_ned
+    from yachtsim.sim.dynamics import current_rows
+
+    nu_r = x[:, 6:12].copy()  # water-relative: the current in body axes taken out
+    rot = rotation_body_to_ned(x[:, 3:6])
+    nu_r[:, 0:3] -= np.einsum("nji,nj->ni", rot, current_rows(env, n))
+    rep = 1
     nu2 = np.repeat(nu_r, rep, 0)
     eu2 = np.repeat(x[:, 3:6], rep, 0)
     oz2 = np.repeat(-x[:, 2], rep, 0)
