@@ -45,6 +45,15 @@ from yachtsim.forces.jit import njit
 V_MIN_MS = 0.3
 """Speed through the water below which the rudder loses its effect (m/s)."""
 
+AUTHORITY_FRACTION = 1.0
+"""Share of the rudder's largest yaw acceleration the reference may ask for."""
+
+REF_LEAD_MAX_RAD = 5.0 * DEG
+"""While turning, the reference leads the boat by at most this (rad)."""
+
+TURN_ACCEL_MIN_DEG_S2 = 1.0
+"""Floor of the scheduled turn acceleration (deg/s^2): the reference still moves near rest."""
+
 
 @dataclass(frozen=True)
 class AutopilotGains:
@@ -56,12 +65,45 @@ class AutopilotGains:
     turn_accel_deg_s2: float = 6.0
     u_ref_ms: float = 3.0
     max_rudder_rad: float = 30.0 * DEG
+    yaw_accel_per_v2: float = 0.0  # rad/s^2 per (m/s)^2: the rudder's authority (0: none)
 
 
 def gain_factor(speed_ms: NDArray | float, u_ref_ms: float) -> NDArray:
     """``k(V)``: the gain scale for the signed speed through the water (see the module)."""
     v = np.maximum(np.abs(np.asarray(speed_ms, float)), V_MIN_MS)
     return np.clip((u_ref_ms / v) ** 2, 0.5, 3.0)
+
+
+def turn_accel_rad_s2(speed_ms: NDArray | float, g: AutopilotGains) -> NDArray:
+    """The reference's turn acceleration at the signed speed ``V``: at most
+    ``turn_accel_deg_s2``, and at most what the rudder can give at that speed,
+    ``yaw_accel_per_v2 V^2`` (the rudder's yaw moment grows with V^2; :func:`rudder_authority`),
+    never below :data:`TURN_ACCEL_MIN_DEG_S2` (:func:`autopilot1` applies it)."""
+    a = g.turn_accel_deg_s2 * DEG
+    if g.yaw_accel_per_v2 <= 0.0:
+        return np.full(np.shape(speed_ms), a)
+    v2 = np.asarray(speed_ms, float) ** 2
+    return np.clip(g.yaw_accel_per_v2 * v2, min(TURN_ACCEL_MIN_DEG_S2 * DEG, a), a)
+
+
+def rudder_authority(dyn: object, fraction: float = AUTHORITY_FRACTION) -> float:
+    """``yaw_accel_per_v2`` of a built model (``sim.dynamics.Dynamics``): ``fraction`` of the
+    yaw acceleration the rudder(s) give at their largest lift coefficient, per (m/s)^2 of
+    speed through the water: ``fraction sum(1/2 rho (k V)^2 A CL_max l) / (I_zz + N_rdot)``
+    (``k`` the rudder's inflow factor, ``l`` its lever from the CG); 0 without a rudder."""
+    from yachtsim.forces.hydro.lift import foil_coefficients
+
+    hm = getattr(dyn, "hydro_model", None)
+    if hm is None or not len(hm.foil_rudder_idx):
+        return 0.0
+    alpha = np.radians(np.linspace(0.0, 60.0, 601))
+    total = 0.0
+    for i in hm.foil_rudder_idx:
+        cl, _, _ = foil_coefficients(alpha, hm.foil_slope[i], hm.foil_cd0[i], hm.foil_stall[i],
+                                     hm.foil_width[i], hm.foil_cd90[i], hm.foil_induced_k[i])
+        lever = abs(hm.foil_root_m[i, 0] + hm.foil_cp_x_m[i] - dyn.mass.x_cg_m)
+        total += float(hm.foil_qcoef[i]) * float(np.max(cl)) * lever
+    return float(fraction * total / float(dyn.mass.m_total[5, 5]))
 
 
 def rudder_sign(speed_ms: NDArray | float) -> NDArray:
@@ -130,7 +172,8 @@ class Autopilot:
     def params(self) -> NDArray:
         """The law's constants for :func:`autopilot1` (:data:`AP_PARAMS`)."""
         g = self.g
-        return np.array([g.turn_accel_deg_s2 * DEG, g.u_ref_ms, g.max_rudder_rad])
+        return np.array([g.turn_accel_deg_s2 * DEG, g.u_ref_ms, g.max_rudder_rad,
+                         g.yaw_accel_per_v2])
 
     def pack(self) -> NDArray:
         """The per-member state as rows (n, :data:`AP_COLS`)."""
@@ -154,7 +197,7 @@ class Autopilot:
 
 AP_COLS = ("mode", "target", "ref", "ref_rate", "bias", "handover", "enabled", "turn_rate",
            "kp", "ki", "kd")
-AP_PARAMS = ("turn_accel_rad_s2", "u_ref_ms", "max_rudder_rad")
+AP_PARAMS = ("turn_accel_rad_s2", "u_ref_ms", "max_rudder_rad", "yaw_accel_per_v2")
 
 
 @njit
@@ -164,6 +207,8 @@ def autopilot1(st: NDArray, prm: NDArray, dt: float, psi: float, r: float, twd: 
     (:data:`AP_COLS`) and returns the rudder command (rad); ``u`` the signed speed through
     the water. Compiled (``forces.jit``): the simulator's step calls it."""
     a_max, u_ref, lim = prm[0], prm[1], prm[2]
+    if prm[3] > 0.0:  # turn acceleration scheduled on the rudder's authority (turn_accel_rad_s2)
+        a_max = min(max(prm[3] * u * u, min(TURN_ACCEL_MIN_DEG_S2 * DEG, a_max)), a_max)
     # trapezoidal reference: accelerate at a_max up to the turn rate, brake to stop on target
     tgt, ref, rr, tr = st[1], st[2], st[3], st[7]
     d = tgt - ref
@@ -174,6 +219,14 @@ def autopilot1(st: NDArray, prm: NDArray, dt: float, psi: float, r: float, twd: 
         ref, rate = tgt, 0.0
     else:
         ref = ref + step
+    if REF_LEAD_MAX_RAD > 0.0 and rate != 0.0:
+        # reference governor: while turning the reference leads the boat by at most
+        # REF_LEAD_MAX_RAD, so it brakes on the target from where the boat is
+        cur = (twd - psi) if st[0] == 0.0 else psi
+        now = ref + (math.pi - (math.pi - (cur - ref)) % (2.0 * math.pi))
+        sg = 1.0 if rate > 0.0 else -1.0
+        if (ref - now) * sg > REF_LEAD_MAX_RAD:
+            ref = now + sg * REF_LEAD_MAX_RAD
     st[2] = ref
     st[3] = rate
     # hand-over of the steady helm when the TWA changes sign in a tack / gybe

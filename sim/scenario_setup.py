@@ -12,7 +12,7 @@ from yachtsim.forces.boat import Boat, load_boat
 from yachtsim.forces.constants import DEG, KNOT
 from yachtsim.forces.errors import UserError
 from yachtsim.forces.wind import WindField, wrap_angle
-from yachtsim.sim.autopilot import AutopilotGains
+from yachtsim.sim.autopilot import AutopilotGains, rudder_authority
 from yachtsim.sim.autotrim import default_table
 from yachtsim.sim.dynamics import Dynamics, DynOptions, Env, build_dynamics
 from yachtsim.sim.environment import make_env, wind_from_section
@@ -191,7 +191,8 @@ def setup_scenario(scn: Scenario | str, *, dt_s: float | None = None,
                            u_ref_ms=float(np.nanmean(polar)) if np.any(np.isfinite(polar))
                            and np.nanmean(polar) > 0.5 else 3.0,
                            max_rudder_rad=min(30.0 * DEG, (boat.rudder.max_angle_deg if
-                                                           boat.rudder else 35.0) * DEG))
+                                                           boat.rudder else 35.0) * DEG),
+                           yaw_accel_per_v2=rudder_authority(dyn))
     ctl = controller or scn.controller
     acts = scn.section("actuators")
     over: dict[str, dict[str, float]] = {}

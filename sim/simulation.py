@@ -16,7 +16,7 @@ from yachtsim.forces.jit import njit, prange
 from yachtsim.forces.wind import relative_air_components, relative_air_xy1, rotation_body_to_ned
 from yachtsim.sim import actuators as act_mod
 from yachtsim.sim.actuators import advance1, spec_rows
-from yachtsim.sim.autopilot import Autopilot, AutopilotGains, autopilot1
+from yachtsim.sim.autopilot import Autopilot, AutopilotGains, autopilot1, rudder_authority
 from yachtsim.sim.autotrim import TrimTable, default_table, trim1
 from yachtsim.sim.dynamics import ACT_ORDER, N_WORK, Dynamics, Env, act_rows, current_rows, unpack
 from yachtsim.sim.integrator import PARALLEL_MIN_MEMBERS, rk4_member
@@ -141,7 +141,8 @@ class Simulation:
         self.t0 = 0.0
         self.specs = act_mod.with_overrides(act_mod.default_specs(dyn.boat),
                                             actuator_overrides or {})
-        g = gains or AutopilotGains(max_rudder_rad=self.specs["rudder"].hi)
+        g = gains or AutopilotGains(max_rudder_rad=self.specs["rudder"].hi,
+                                    yaw_accel_per_v2=rudder_authority(dyn))
         self.autopilot = Autopilot(self.n, g, autopilot_mode)
         if autotrim is True:
             autotrim = default_table()

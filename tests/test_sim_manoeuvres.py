@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -129,3 +130,45 @@ def test_ensemble_members_vary_rudder_rate_and_autopilot_gains():
     assert np.all(slew > 0.9 * np.degrees(rate))  # the tack needs the full rate
     with pytest.raises(Exception, match="ensemble.kp"):
         scn({"ensemble": {"members": 2, "kp": [2.0, 1.0]}})
+
+
+def test_rudder_authority_of_the_shipped_boats():
+    """yaw_accel_per_v2 = sum(1/2 rho (k V)^2 A CL_max l) / (I_zz + N_rdot) per V^2: the
+    YD-41's rudder gives 5.5 deg/s^2 of yaw acceleration at 2.85 m/s (its speed after a tack
+    in 12 kn), the 720 kg sportboat ten times as much."""
+    from yachtsim.forces.boat import load_boat
+    from yachtsim.sim.api import vpp_forces
+    from yachtsim.sim.autopilot import rudder_authority
+    from yachtsim.sim.dynamics import build_dynamics
+
+    out = {}
+    for name in ("yd41", "sportboat"):
+        b = load_boat(ROOT / "scenarios" / "boats" / f"{name}.toml")
+        bf = vpp_forces(b)
+        d = build_dynamics(b, aero=bf.aero, hydro=bf.hydro)
+        out[name] = rudder_authority(d)
+        hm = d.hydro_model
+        i = hm.foil_rudder_idx[0]
+        lever = hm.foil_root_m[i, 0] + hm.foil_cp_x_m[i] - d.mass.x_cg_m
+        # by hand: CL_max of the full-range curve is below the attached-flow slope x stall angle
+        hand = float(hm.foil_qcoef[i]) * hm.foil_slope[i] * hm.foil_stall[i] * lever \
+            / d.mass.m_total[5, 5]
+        assert 0.4 * hand < out[name] < hand
+    assert math.degrees(out["yd41"] * 2.85**2) == pytest.approx(5.5, abs=0.2)
+    assert out["sportboat"] > 5 * out["yd41"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["tack", "gybe"])
+def test_orc40_turns_at_6kn_within_the_autopilot_goals(kind):
+    """The autopilot's goals (overshoot under 3 deg, settled within 10 s) at the low end of
+    their 6-20 kn range, on the boat that missed them: before the reference governor and the
+    turn acceleration scheduled on the rudder's authority the ORC-40 overshot its 6 kn tack by
+    5.3 deg and its gybe by 3.6 deg (the reference braked at 6 deg/s^2, twice what the rudder
+    gives at the 2 m/s after the turn)."""
+    from yachtsim.sim.manoeuvre_table import manoeuvre_table
+
+    rec = manoeuvre_table(ROOT / "scenarios" / "boats" / "orc40.toml", [6.0], (kind,))[0]
+    assert rec["overshoot_deg"] < 3.0
+    assert rec["settle_s"] < 10.0
+    assert rec["heading_change_s"] < 15.0  # and it still turns

@@ -72,15 +72,41 @@ def test_autopilot_tack_reference_goes_through_head_to_wind_and_antiwindup():
     ap.reset(np.array([0.7]), np.array([0.0]))
     ap.set_target(np.array([True]), np.array([-0.7]))
     refs = []
+    psi = 0.0  # a boat that follows the reference one step late (TWA = TWD - psi)
     for _ in range(400):
-        ap.command(0.05, np.array([0.0]), np.array([0.0]), np.array([0.7]), np.array([3.0]))
+        ap.command(0.05, np.array([psi]), np.array([0.0]), np.array([0.7]), np.array([3.0]))
         refs.append(ap.ref[0])
+        psi = 0.7 - ap.ref[0]
     refs = np.array(refs)
     assert np.all(np.diff(refs) <= 1e-12)  # monotone from +0.7 to -0.7 through 0
     assert refs[-1] == pytest.approx(-0.7)
     assert np.max(np.abs(np.diff(refs))) <= 10 * DEG * 0.05 + 1e-12
     # saturated command: the integral (kept as a rudder angle) stays within the rudder range
     assert abs(ap.bias[0]) <= ap.g.max_rudder_rad + 1e-12
+
+
+def test_autopilot_reference_waits_for_the_boat_and_brakes_within_the_rudder_authority():
+    """The reference governor: while turning, the reference leads the boat by at most
+    REF_LEAD_MAX_RAD (a boat that does not turn holds it back), so it brakes on the target from
+    where the boat is; and its turn acceleration is scheduled on the signed speed: at most
+    what the rudder gives at that speed (yaw_accel_per_v2 V^2), the configured value at
+    most, a floor near rest. Before, the reference ran on at 6 deg/s^2 whatever the boat did
+    and the ORC-40's tack at 6 kn overshot by 5.3 deg (test below)."""
+    from yachtsim.sim.autopilot import REF_LEAD_MAX_RAD, TURN_ACCEL_MIN_DEG_S2, turn_accel_rad_s2
+
+    ap = Autopilot(1, AutopilotGains(turn_rate_deg_s=10.0, turn_accel_deg_s2=5.0), "twa")
+    ap.reset(np.array([0.7]), np.array([0.0]))
+    ap.set_target(np.array([True]), np.array([-0.7]))
+    for _ in range(200):  # the boat does not turn: TWA stays 0.7
+        ap.command(0.05, np.array([0.0]), np.array([0.0]), np.array([0.7]), np.array([3.0]))
+        assert 0.7 - ap.ref[0] <= REF_LEAD_MAX_RAD + 1e-12
+    assert 0.7 - ap.ref[0] == pytest.approx(REF_LEAD_MAX_RAD)
+    g = AutopilotGains(turn_accel_deg_s2=6.0, yaw_accel_per_v2=0.012)
+    a = turn_accel_rad_s2(np.array([-3.0, 0.0, 1.0, 2.0, 4.0]), g)
+    assert a[4] == pytest.approx(6.0 * DEG) and a[0] == pytest.approx(6.0 * DEG)  # astern too
+    assert a[3] == pytest.approx(0.012 * 4.0)
+    assert a[1] == pytest.approx(TURN_ACCEL_MIN_DEG_S2 * DEG)
+    assert turn_accel_rad_s2(1.0, AutopilotGains()) == pytest.approx(6.0 * DEG)  # no schedule
 
 
 def test_pacer_counts_overruns_against_absolute_deadlines():
