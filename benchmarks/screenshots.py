@@ -97,7 +97,8 @@ def headless_viewer(size: str = "1600x1000", timeout_s: float = 30.0) -> Iterato
     log = tempfile.TemporaryFile()
     proc = subprocess.Popen([exe, "--headless", "--bind", "127.0.0.1", "--port", str(port),
                              "--window-size", size, "--hide-welcome-screen"],
-                            env=env, stdout=log, stderr=subprocess.STDOUT)
+                            env=env, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)  # the pip `rerun` is a wrapper: stop its group
     try:
         deadline = time.monotonic() + timeout_s
         while True:
@@ -112,13 +113,23 @@ def headless_viewer(size: str = "1600x1000", timeout_s: float = 30.0) -> Iterato
                 time.sleep(0.2)
         yield ViewerClient(f"rerun+http://127.0.0.1:{port}/proxy")
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(5)
+        stop_process_group(proc)
         log.close()
+
+
+def stop_process_group(proc: subprocess.Popen[Any]) -> None:
+    """Stop a process started with ``start_new_session=True`` and everything it started (the
+    viewer binary under pip's ``rerun`` wrapper would otherwise outlive it)."""
+    import signal
+
+    for sig, wait_s in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 5.0)):
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, sig)
+        try:
+            proc.wait(wait_s)
+            break
+        except subprocess.TimeoutExpired:
+            continue
 
 
 def show_tab(client: Any, name: str) -> None:

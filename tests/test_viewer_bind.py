@@ -69,7 +69,8 @@ def test_real_viewer_listens_on_localhost_only(monkeypatch):
     port = _free_port()
     proc = subprocess.Popen(rv.viewer_command(path, port) + ["--headless"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            env={**os.environ, "RERUN_APP_ONLY": "true"})
+                            env={**os.environ, "RERUN_APP_ONLY": "true"},
+                            start_new_session=True)
     try:
         deadline = time.monotonic() + 20
         while time.monotonic() < deadline and not _listening(port):
@@ -78,8 +79,14 @@ def test_real_viewer_listens_on_localhost_only(monkeypatch):
             time.sleep(0.2)
         assert _listening(port) == {"127.0.0.1"}
     finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        import signal
+
+        for sig in (signal.SIGTERM, signal.SIGKILL):  # the whole group: pip's `rerun` is a wrapper
+            try:
+                os.killpg(proc.pid, sig)
+                proc.wait(timeout=10)
+                break
+            except ProcessLookupError:
+                break
+            except subprocess.TimeoutExpired:
+                continue
