@@ -75,23 +75,12 @@ def calibration() -> None:
 
 
 def sigmas() -> None:
-    from yachtsim.sim.estimation import estimate_state
-    from yachtsim.sim.estimation.synthetic import kinematic_track
+    from yachtsim.sim.estimation.synthetic import twd_error_and_sigma
 
     print("== sigma honesty (synthetic beat, 5 seeds, steady samples): reported vs real TWD")
     for drop, label in (((), "compass"), (("hdg_rad",), "COG as heading"),
                         (("hdg_rad", "stw_mps"), "COG, no log")):
-        err, sig = [], []
-        for seed in range(5):
-            track, truth = kinematic_track(seed=seed)
-            track = replace(track, **{c: np.full(len(track), np.nan) for c in drop})
-            est = estimate_state(track)
-            m = np.ones(len(track), bool)
-            for tt in truth.tack_times_s:
-                m &= np.abs(truth.t_s - tt) > 15
-            err.append(_ang(est.twd_rad - truth.twd_rad)[m])
-            sig.append(est.twd_sigma_rad[m])
-        e, s = np.degrees(np.concatenate(err)), np.degrees(np.concatenate(sig))
+        e, s = (np.degrees(x) for x in twd_error_and_sigma(drop))
         beyond = np.mean(np.abs(e) > 2 * s)
         print(f"  {label:15s} reported rms {math.sqrt(np.mean(s**2)):.2f} deg, real rms "
               f"{math.sqrt(np.mean(e**2)):.2f} deg, beyond 2 sigma {beyond:.1%}")

@@ -22,7 +22,7 @@ from yachtsim.sim.estimation import (
     twd_scatter_deg,
 )
 from yachtsim.sim.estimation.calibration import calibrate, calibrated_config
-from yachtsim.sim.estimation.synthetic import kinematic_track
+from yachtsim.sim.estimation.synthetic import kinematic_track, twd_error_and_sigma
 
 DATA = Path(__file__).parent / "data"
 KN = 1852 / 3600
@@ -160,17 +160,7 @@ def test_reported_sigmas_match_the_real_scatter(drop):
     """Honest uncertainty: over 5 seeds the reported one-sigma TWD error is within 25 % of
     the rms of the real error, and 2 to 7 % of samples lie beyond 2 sigma (4.6 % for a
     normal error), with the compass, with COG standing in for it, and without boat speed."""
-    err, sig = [], []
-    for seed in range(5):
-        track, truth = kinematic_track(seed=seed)
-        track = replace(track, **{c: np.full(len(track), np.nan) for c in drop})
-        est = estimate_state(track)
-        m = np.ones(len(track), bool)
-        for tt in truth.tack_times_s:
-            m &= np.abs(truth.t_s - tt) > 15
-        err.append(_ang(est.twd_rad - truth.twd_rad)[m])
-        sig.append(est.twd_sigma_rad[m])
-    e, s = np.concatenate(err), np.concatenate(sig)
+    e, s = twd_error_and_sigma(drop)
     ratio = math.sqrt(np.mean(s**2)) / math.sqrt(np.mean(e**2))
     assert 0.85 < ratio < 1.25
     assert 0.02 < np.mean(np.abs(e) > 2 * s) < 0.07

@@ -305,3 +305,26 @@ def scripted_track(
     truth = {"t_s": t, "twa_path_deg": path, "speed_mps": spd, "north_m": north,
              "east_m": east, "motoring": mot}
     return track, truth
+
+
+def twd_error_and_sigma(drop: tuple[str, ...] = (), seeds: int = 5, away_from_tacks_s: float = 15.0
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """The estimator's real TWD error and its reported one-sigma (rad) on the steady samples of
+    ``seeds`` synthetic beats (:func:`kinematic_track`, samples within ``away_from_tacks_s`` of a
+    tack left out), with the track channels named in ``drop`` blanked (e.g. ``("hdg_rad",)``:
+    COG stands in for the compass). One definition for the sigma-honesty test and benchmark."""
+    from dataclasses import replace
+
+    from yachtsim.sim.estimation.kalman import estimate_state
+
+    err, sig = [], []
+    for seed in range(seeds):
+        track, truth = kinematic_track(seed=seed)
+        track = replace(track, **{c: np.full(len(track), np.nan) for c in drop})
+        est = estimate_state(track)
+        m = np.ones(len(track), bool)
+        for tt in truth.tack_times_s:
+            m &= np.abs(truth.t_s - tt) > away_from_tacks_s
+        err.append(wrap_pi(est.twd_rad - truth.twd_rad)[m])
+        sig.append(est.twd_sigma_rad[m])
+    return np.concatenate(err), np.concatenate(sig)
